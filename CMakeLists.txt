@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.22)
+project(ejtune VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the simulator and the α search are the product.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+option(EJTUNE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(EJTUNE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.71 REQUIRED)            # header-only: Odeint
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+find_package(CGAL REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # GCC 12 -Wrestrict: false positives in std::string
+
+# One static library per layer; each links only the layers before it (STYLE.md).
+function(ejtune_layer name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
+  if(sources)
+    add_library(${name} STATIC ${sources})
+    target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
+  else()  # a layer that has only headers so far
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_SOURCE_DIR})
+  endif()
+endfunction()
+
+# PUBLIC for a static layer, INTERFACE for a header-only one.
+function(ejtune_link name)
+  get_target_property(type ${name} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  else()
+    target_link_libraries(${name} PUBLIC ${ARGN})
+  endif()
+endfunction()
+
+ejtune_layer(ejtune_model model)
+ejtune_link(ejtune_model Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
+
+ejtune_layer(ejtune_analysis analysis)
+ejtune_link(ejtune_analysis ejtune_model Boost::boost NLopt::nlopt Threads::Threads)
+
+ejtune_layer(ejtune_tuner tuner)
+ejtune_link(ejtune_tuner ejtune_analysis PkgConfig::IPOPT)
+
+ejtune_layer(ejtune_reports reports)
+ejtune_link(ejtune_reports ejtune_tuner CGAL::CGAL)
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
+add_executable(ejtune ${cli_sources})
+target_link_libraries(ejtune PRIVATE ejtune_reports CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(ejtune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(EJTUNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(EJTUNE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

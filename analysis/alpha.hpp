@@ -1,0 +1,51 @@
+// α = sup over the joint domain of ‖∂g/∂q‖₂ (SPEC §3), as a certified bracket [lower, upper].
+// The domain is the torus (no limits) or the arm's joint-limit box.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "model/arm.hpp"
+
+namespace ejtune {
+
+struct AlphaOptions {
+  enum class Method { sampling, optimization, certified, all };
+  Method method = Method::all;
+  long samples = 20000;       ///< sampling: number of configurations
+  std::uint64_t seed = 1;     ///< sampling and multi-start: reproducible
+  double relative_gap = 1e-9; ///< certified: stop when upper − lower ≤ relative_gap · lower
+  long max_boxes = 2'000'000; ///< certified: branch-and-bound budget
+  double max_seconds = 60.0;  ///< overall time budget
+  bool progress = false;      ///< progress lines on stderr
+};
+
+struct AlphaResult {
+  double lower = 0.0;          ///< a configuration attains it: a lower bound on α
+  double upper = 0.0;          ///< provably ≥ ‖∂g/∂q‖₂ everywhere on the domain (+inf if not certified)
+  Eigen::VectorXd argmax;      ///< where `lower` is attained
+  std::string method;          ///< what was run
+  long evaluations = 0;        ///< Hessian evaluations (and boxes, for the certified bound)
+  double seconds = 0.0;
+  bool certified = false;      ///< upper is a proven bound
+  std::string stop_reason;     ///< why the certified search stopped ("gap reached", "budget")
+  nlohmann::json details;      ///< per-method numbers
+
+  double best() const { return lower; }
+  /// SPEC §8: {"lower", "upper", "argmax", "method", "evaluations", "seconds", ...}.
+  nlohmann::json toJson() const;
+  std::string briefReport() const;
+  std::string fullReport() const;
+};
+
+/// Computes α for the arm on its domain. Thread-safe; reads the arm only.
+AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options);
+
+/// ‖∂g/∂q(q)‖₂, the largest |eigenvalue| of the symmetric Hessian of U.
+double gravityJacobianNorm(const RigidBodyModel& model, const Eigen::VectorXd& q);
+
+}  // namespace ejtune

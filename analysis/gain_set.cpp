@@ -1,0 +1,106 @@
+#include "analysis/gain_set.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "model/expression.hpp"
+#include "model/input_error.hpp"
+
+namespace ejtune {
+
+namespace {
+
+double readNumber(const YAML::Node& node, const std::string& path, const std::string& field) {
+  try {
+    const double v = evaluateExpression(node.Scalar());
+    return v;
+  } catch (const std::exception& e) {
+    throw InputError(path, node.Mark().line + 1, field, std::string("must be a number: ") + e.what());
+  }
+}
+
+Eigen::VectorXd readVector(const YAML::Node& node, const std::string& path,
+                           const std::string& field, int n) {
+  if (node.IsScalar()) return Eigen::VectorXd::Constant(n, readNumber(node, path, field));
+  if (!node.IsSequence() || static_cast<int>(node.size()) != n)
+    throw InputError(path, node.Mark().line + 1, field,
+                     "must be a number or a list of " + std::to_string(n) + " numbers");
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = readNumber(node[i], path, field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+}  // namespace
+
+GainSet readGainSet(const std::string& path, int n) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path, 0, "--gains", "cannot open the gains file");
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(path, 1, "", "a gains file must be a YAML mapping");
+  const std::set<std::string> allowed = {"kp", "kd", "beta", "gamma", "trigger", "period",
+                                         "threshold", "min_dwell", "ramp", "arm", "stiffness", "mode"};
+  for (const auto& entry : root) {
+    const std::string key = entry.first.as<std::string>();
+    if (!allowed.count(key))
+      throw InputError(path, entry.first.Mark().line + 1, key, "unknown key in a gains file");
+  }
+  GainSet set;
+  for (const char* key : {"kp", "kd", "beta"})
+    if (!root[key]) throw InputError(path, 0, key, "is required in a gains file");
+  set.gains.kp = readVector(root["kp"], path, "kp", n);
+  set.gains.kd = readVector(root["kd"], path, "kd", n);
+  set.gains.beta = readNumber(root["beta"], path, "beta");
+  if (!(set.gains.beta > 0.0)) throw InputError(path, root["beta"].Mark().line + 1, "beta", "must be positive");
+  if (root["gamma"] && !root["gamma"].IsNull()) set.gamma = readNumber(root["gamma"], path, "gamma");
+  if (root["trigger"]) {
+    const std::string kind = root["trigger"].Scalar();
+    if (kind == "timer") set.trigger.kind = UpdateTrigger::Kind::timer;
+    else if (kind == "velocity") set.trigger.kind = UpdateTrigger::Kind::velocity;
+    else if (kind == "either") set.trigger.kind = UpdateTrigger::Kind::either;
+    else throw InputError(path, root["trigger"].Mark().line + 1, "trigger", "must be timer, velocity or either");
+  }
+  auto optional = [&](const char* key, double& target) {
+    if (root[key] && !root[key].IsNull()) target = readNumber(root[key], path, key);
+  };
+  optional("period", set.trigger.period);
+  optional("threshold", set.trigger.threshold);
+  optional("min_dwell", set.trigger.min_dwell);
+  optional("ramp", set.ramp);
+  return set;
+}
+
+void writeGainSet(const std::string& path, const GainSet& set) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  auto vec = [&](const Eigen::VectorXd& v) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < v.size(); ++i) out << v[i];
+    out << YAML::EndSeq;
+  };
+  out << YAML::BeginMap;
+  out << YAML::Key << "kp" << YAML::Value;
+  vec(set.gains.kp);
+  out << YAML::Key << "kd" << YAML::Value;
+  vec(set.gains.kd);
+  out << YAML::Key << "beta" << YAML::Value << set.gains.beta;
+  if (set.gamma) out << YAML::Key << "gamma" << YAML::Value << *set.gamma;
+  out << YAML::Key << "trigger" << YAML::Value << toString(set.trigger.kind);
+  out << YAML::Key << "period" << YAML::Value << set.trigger.period;
+  out << YAML::Key << "threshold" << YAML::Value << set.trigger.threshold;
+  out << YAML::Key << "min_dwell" << YAML::Value << set.trigger.min_dwell;
+  out << YAML::Key << "ramp" << YAML::Value << set.ramp;
+  out << YAML::EndMap;
+  std::ofstream file(path);
+  if (!file) throw InputError(path, 0, "--out", "cannot write the gains file");
+  file << out.c_str() << "\n";
+}
+
+}  // namespace ejtune

@@ -1,0 +1,27 @@
+// A complete controller setting: gains, γ, the update trigger and the reference ramp. `tune
+// --out` writes one as YAML; `simulate`, `verify` and `check` read it with `--gains FILE`.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "analysis/iterative_controller.hpp"
+#include "analysis/update_trigger.hpp"
+
+namespace ejtune {
+
+struct GainSet {
+  IterativeGains gains;
+  std::optional<double> gamma;  ///< γ, the design number of conditions (a), (d)
+  UpdateTrigger trigger;
+  double ramp = 0.0;            ///< reference ramp S [s], 0 = a step
+};
+
+/// Reads a gains file (keys: kp, kd, beta, gamma, trigger, period, threshold, min_dwell, ramp).
+/// Vectors must have n entries (a single number is broadcast). Throws InputError.
+GainSet readGainSet(const std::string& path, int n);
+
+/// Writes a gains file that readGainSet accepts.
+void writeGainSet(const std::string& path, const GainSet& set);
+
+}  // namespace ejtune

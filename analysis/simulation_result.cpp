@@ -1,0 +1,100 @@
+#include "analysis/simulation_result.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "model/input_error.hpp"
+
+namespace ejtune {
+
+nlohmann::json toJsonArray(const Eigen::VectorXd& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+nlohmann::json SimulationResult::toJson() const {
+  nlohmann::json j;
+  j["controller"] = controller;
+  j["updates"] = nlohmann::json::array();
+  for (const auto& u : updates) {
+    j["updates"].push_back({{"time", u.time},
+                            {"q", toJsonArray(u.q)},
+                            {"theta", toJsonArray(u.theta)},
+                            {"u", toJsonArray(u.u)},
+                            {"theta_d", toJsonArray(u.theta_d)},
+                            {"error", u.error}});
+  }
+  j["final"] = {{"time", final_time},
+                {"q", toJsonArray(final_q)},
+                {"theta", toJsonArray(final_theta)},
+                {"error", final_error}};
+  j["converged"] = converged;
+  j["convergence_time"] = convergence_time ? nlohmann::json(*convergence_time) : nlohmann::json();
+  j["diverged"] = diverged;
+  if (diverged) {
+    j["divergence_time"] = divergence_time ? nlohmann::json(*divergence_time) : nlohmann::json();
+    j["divergence_reason"] = divergence_reason;
+  }
+  j["peak_torque"] = toJsonArray(peak_torque);
+  j["peak_demanded_torque"] = toJsonArray(peak_demanded_torque);
+  j["torque_limited"] = torque_limited;
+  j["peak_deflection"] = toJsonArray(peak_deflection);
+  j["steps"] = steps;
+  return j;
+}
+
+std::string SimulationResult::briefReport() const {
+  std::ostringstream s;
+  s << controller << ": ";
+  if (diverged)
+    s << "diverged at t = " << (divergence_time ? *divergence_time : final_time) << " s ("
+      << divergence_reason << ")";
+  else if (converged)
+    s << "converged at t = " << *convergence_time << " s";
+  else
+    s << "did not converge within " << final_time << " s";
+  s << ", " << updates.size() << " updates, final error " << final_error << " rad, peak torque [";
+  for (int i = 0; i < peak_torque.size(); ++i) s << (i ? ", " : "") << peak_torque[i];
+  s << "] Nm";
+  return s.str();
+}
+
+std::string SimulationResult::fullReport() const {
+  std::ostringstream s;
+  s << briefReport() << "\n";
+  for (size_t i = 0; i < updates.size(); ++i)
+    s << "  update " << i + 1 << " at t = " << updates[i].time << " s: error " << updates[i].error
+      << " rad\n";
+  s << "  integrator: " << steps << " steps, " << rejected_steps << " rejected\n";
+  return s.str();
+}
+
+void TimeSeries::writeCsv(const std::string& path, const Eigen::VectorXd& q_desired) const {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, 0, "--out", "cannot write the file");
+  out << "t";
+  const char* groups[] = {"q", "theta", "qdot", "thetadot"};
+  for (const char* g : groups)
+    for (int i = 0; i < dof; ++i) out << "," << g << i + 1;
+  for (int i = 0; i < dof; ++i) out << ",u" << i + 1;
+  for (int i = 0; i < dof; ++i) out << ",delta" << i + 1;
+  out << ",error\n";
+  char buf[64];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.10g", v);
+    out << buf;
+  };
+  for (size_t k = 0; k < time.size(); ++k) {
+    std::snprintf(buf, sizeof buf, "%.10g", time[k]);
+    out << buf;
+    for (int i = 0; i < 4 * dof; ++i) put(state[k][i]);
+    for (int i = 0; i < dof; ++i) put(torque[k][i]);
+    for (int i = 0; i < dof; ++i) put(state[k][dof + i] - state[k][i]);
+    put((q_desired - state[k].head(dof)).norm());
+    out << "\n";
+  }
+}
+
+}  // namespace ejtune

@@ -1,0 +1,59 @@
+// What a closed-loop run produced (SPEC §2 "Converged", §8 simulate), and how it prints itself.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace ejtune {
+
+/// One end of iteration: the state just before the update and what was learned there.
+struct UpdateRecord {
+  double time = 0.0;
+  Eigen::VectorXd q, theta;   ///< at the end of the iteration (just before the update)
+  Eigen::VectorXd u;          ///< u_i, the new feed-forward
+  Eigen::VectorXd theta_d;    ///< θ_{d,i}, the new motor reference
+  double error = 0.0;         ///< ‖q_d − q‖₂ just before the update
+};
+
+/// Samples at the integrator's accepted steps (and twice at an update: before and after).
+struct TimeSeries {
+  int dof = 0;
+  std::vector<double> time;
+  std::vector<Eigen::VectorXd> state;   ///< [q, θ, q̇, θ̇]
+  std::vector<Eigen::VectorXd> torque;  ///< applied u
+  /// Writes t, q, θ, q̇, θ̇, u, δ = θ − q and ‖q − q_d‖₂ as CSV.
+  void writeCsv(const std::string& path, const Eigen::VectorXd& q_desired) const;
+};
+
+struct SimulationResult {
+  std::string controller;
+  std::vector<UpdateRecord> updates;
+  double final_time = 0.0;
+  Eigen::VectorXd final_q, final_theta;
+  double final_error = 0.0;                 ///< ‖q_d − q‖₂ at the end
+  bool converged = false;
+  std::optional<double> convergence_time;   ///< t_c (SPEC §2), when converged
+  bool diverged = false;
+  std::optional<double> divergence_time;
+  std::string divergence_reason;
+  Eigen::VectorXd peak_torque;              ///< max |u_j| applied over the run
+  Eigen::VectorXd peak_demanded_torque;     ///< max |u_j| before any torque limit
+  bool torque_limited = false;              ///< the limit clipped u at some point
+  Eigen::VectorXd peak_deflection;          ///< max |θ_j − q_j|
+  long steps = 0, rejected_steps = 0;
+  TimeSeries series;                        ///< filled when asked for
+
+  /// SPEC §8: updates, final, converged, convergence_time, diverged, peak_torque (+ extras).
+  nlohmann::json toJson() const;
+  std::string briefReport() const;
+  std::string fullReport() const;
+};
+
+/// Serialises an Eigen vector as a JSON array.
+nlohmann::json toJsonArray(const Eigen::VectorXd& v);
+
+}  // namespace ejtune

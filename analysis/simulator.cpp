@@ -1,0 +1,180 @@
+#include "analysis/simulator.hpp"
+
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+#include <vector>
+
+namespace ejtune {
+
+namespace odeint = boost::numeric::odeint;
+
+double settleWindow(const UpdateTrigger& trigger, bool learns) {
+  if (!learns) return 2.0;
+  const double period = trigger.kind == UpdateTrigger::Kind::velocity ? trigger.min_dwell : trigger.period;
+  return std::max(2.0, 2.0 * period);
+}
+
+namespace {
+
+using State = std::vector<double>;
+
+// Everything a run tracks at the integrator's accepted steps.
+class Observer {
+ public:
+  Observer(const ElasticJointPlant& plant, const Eigen::VectorXd& q_desired,
+           const SimulationOptions& options, SimulationResult& result)
+      : n_(plant.dof()), q_desired_(q_desired), options_(options), result_(result) {
+    result_.peak_torque = Eigen::VectorXd::Zero(n_);
+    result_.peak_demanded_torque = Eigen::VectorXd::Zero(n_);
+    result_.peak_deflection = Eigen::VectorXd::Zero(n_);
+    result_.series.dof = n_;
+  }
+
+  // Returns false when the state has run away.
+  bool observe(double t, const State& x, const double* demanded, const double* applied) {
+    for (int i = 0; i < 4 * n_; ++i) {
+      if (!std::isfinite(x[i])) return fail(t, "non-finite state");
+    }
+    for (int i = 2 * n_; i < 4 * n_; ++i)
+      if (std::abs(x[i]) > options_.speed_limit) return fail(t, "speed beyond the runaway limit");
+    double err_inf = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      err_inf = std::max(err_inf, std::abs(x[i] - q_desired_[i]));
+      result_.peak_demanded_torque[i] = std::max(result_.peak_demanded_torque[i], std::abs(demanded[i]));
+      result_.peak_torque[i] = std::max(result_.peak_torque[i], std::abs(applied[i]));
+      result_.peak_deflection[i] = std::max(result_.peak_deflection[i], std::abs(x[n_ + i] - x[i]));
+      if (!std::isfinite(demanded[i])) return fail(t, "non-finite torque");
+    }
+    if (err_inf > options_.tolerance)
+      settled_since_ = NAN;
+    else if (std::isnan(settled_since_))
+      settled_since_ = t;
+    if (options_.record_series) {
+      result_.series.time.push_back(t);
+      result_.series.state.push_back(Eigen::Map<const Eigen::VectorXd>(x.data(), 4 * n_));
+      result_.series.torque.push_back(Eigen::Map<const Eigen::VectorXd>(applied, n_));
+    }
+    return true;
+  }
+
+  bool fail(double t, const char* reason) {
+    result_.diverged = true;
+    result_.divergence_time = t;
+    result_.divergence_reason = reason;
+    return false;
+  }
+
+  double settledSince() const { return settled_since_; }
+
+ private:
+  int n_;
+  const Eigen::VectorXd& q_desired_;
+  const SimulationOptions& options_;
+  SimulationResult& result_;
+  double settled_since_ = NAN;
+};
+
+}  // namespace
+
+SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller,
+                          const Eigen::VectorXd& x0, const Eigen::VectorXd& q_desired,
+                          const SimulationOptions& options) {
+  const int n = plant.dof();
+  const int nz = controller.integratorStates();
+  const bool limited = options.torque_limit.size() == n;
+  SimulationResult result;
+  result.controller = controller.name();
+
+  State x(4 * n + nz, 0.0);
+  Eigen::Map<Eigen::VectorXd>(x.data(), 4 * n) = x0;
+  std::vector<double> demanded(n), applied(n);
+
+  // u = sat(controller(t, x)); demanded keeps the unsaturated value for the report.
+  auto control = [&](double t, const double* s) {
+    controller.torque(t, s, nz ? s + 4 * n : nullptr, demanded.data());
+    for (int i = 0; i < n; ++i)
+      applied[i] = limited ? std::clamp(demanded[i], -options.torque_limit[i], options.torque_limit[i])
+                           : demanded[i];
+  };
+  auto system = [&](const State& s, State& ds, double t) {
+    control(t, s.data());
+    plant.derivatives(s.data(), applied.data(), ds.data());
+    if (nz) controller.integratorDerivative(t, s.data(), s.data() + 4 * n, ds.data() + 4 * n);
+  };
+
+  auto stepper = odeint::make_controlled(options.absolute_tolerance, options.relative_tolerance,
+                                         odeint::runge_kutta_fehlberg78<State>());
+  Observer observer(plant, q_desired, options, result);
+
+  double t = 0.0;
+  controller.start(t, x.data());
+  control(t, x.data());
+  observer.observe(t, x, demanded.data(), applied.data());
+
+  const bool learns = controller.learns();
+  const UpdateTrigger& trigger = options.trigger;
+  const double inf = std::numeric_limits<double>::infinity();
+  double iteration_start = 0.0;
+  double next_timer = (learns && trigger.hasTimer()) ? trigger.period : inf;
+  double dt = 1e-4;
+  const double time_eps = 1e-12 * std::max(1.0, options.duration);
+
+  while (t < options.duration - time_eps && !result.diverged) {
+    if (options.cancel && options.cancel->load()) break;
+    if (result.steps >= options.max_steps) {
+      observer.fail(t, "integration budget exhausted");
+      break;
+    }
+    const double target = std::min(options.duration, next_timer);
+    double step = std::min({dt, target - t, options.max_step});
+    const bool clipped = step < dt;
+    if (stepper.try_step(system, x, t, step) == odeint::fail) {
+      ++result.rejected_steps;
+      dt = step;
+      if (dt < 1e-14 * std::max(1.0, t)) observer.fail(t, "step size underflow");
+      continue;
+    }
+    ++result.steps;
+    // Keep the controller's suggestion unless this step was shortened to land on an event.
+    dt = clipped ? std::max(dt, step) : step;
+    if (std::abs(t - target) <= time_eps) t = target;
+    control(t, x.data());
+    if (!observer.observe(t, x, demanded.data(), applied.data())) break;
+
+    if (!learns || t >= options.duration - time_eps) continue;
+    double motor_speed = 0.0;
+    for (int i = 3 * n; i < 4 * n; ++i) motor_speed += x[i] * x[i];
+    const bool timer_fired = t >= next_timer - time_eps;
+    if (timer_fired || trigger.velocityFires(t - iteration_start, std::sqrt(motor_speed))) {
+      UpdateRecord record;
+      record.time = t;
+      record.q = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+      record.theta = Eigen::Map<const Eigen::VectorXd>(x.data() + n, n);
+      record.error = (q_desired - record.q).norm();
+      controller.update(t, x.data());
+      record.u = controller.feedForward();
+      record.theta_d = controller.motorReference();
+      result.updates.push_back(std::move(record));
+      iteration_start = t;
+      next_timer = trigger.hasTimer() ? t + trigger.period : inf;
+      control(t, x.data());  // the control jumps here: count its peak, show it in the series
+      if (!observer.observe(t, x, demanded.data(), applied.data())) break;
+    }
+  }
+
+  result.final_time = t;
+  result.final_q = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+  result.final_theta = Eigen::Map<const Eigen::VectorXd>(x.data() + n, n);
+  result.final_error = (q_desired - result.final_q).norm();
+  result.torque_limited = limited && (result.peak_demanded_torque.array() >
+                                      options.torque_limit.array() * (1.0 + 1e-12)).any();
+  const double since = observer.settledSince();
+  if (!result.diverged && !std::isnan(since) &&
+      t - since >= settleWindow(trigger, learns) - time_eps && t >= options.duration - time_eps) {
+    result.converged = true;
+    result.convergence_time = since;
+  }
+  return result;
+}
+
+}  // namespace ejtune

@@ -1,0 +1,40 @@
+// The closed-loop simulator: plant + controller + update trigger, integrated by Boost.Odeint
+// with an adaptive, error-controlled Runge–Kutta–Fehlberg 7(8) stepper. Each update is hit
+// exactly (steps are clipped to end on it) and the integration restarts there, since the control
+// jumps. A run that blows up is a result (diverged, with its time), never an exception.
+#pragma once
+
+#include <atomic>
+#include <limits>
+
+#include "analysis/controller.hpp"
+#include "analysis/simulation_result.hpp"
+#include "analysis/update_trigger.hpp"
+#include "model/elastic_plant.hpp"
+
+namespace ejtune {
+
+struct SimulationOptions {
+  double duration = 12.0;       ///< horizon [s]
+  double tolerance = 1e-3;      ///< convergence: ‖q − q_d‖∞ ≤ tolerance [rad]
+  UpdateTrigger trigger;        ///< when iterations end (learning controllers only)
+  double absolute_tolerance = 1e-10;  ///< integrator, per state component
+  double relative_tolerance = 1e-10;  ///< integrator
+  double max_step = 0.05;       ///< largest integration step [s]
+  Eigen::VectorXd torque_limit; ///< |u_j| ≤ L_j when not empty (the motor saturates)
+  bool record_series = false;   ///< keep the time series (for CSV and figures)
+  double speed_limit = 1e4;     ///< |q̇|, |θ̇| beyond this [rad/s] is a runaway: diverged
+  long max_steps = 20'000'000;  ///< integration budget; exhausting it ends the run as diverged
+  const std::atomic<bool>* cancel = nullptr;  ///< set to stop early (Ctrl-C); the run so far is kept
+};
+
+/// Runs controller on plant from x0 (4N state) towards q_desired.
+SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller,
+                          const Eigen::VectorXd& x0, const Eigen::VectorXd& q_desired,
+                          const SimulationOptions& options);
+
+/// How long past t_c the horizon must reach for a run to count as converged (SPEC §2): two
+/// update periods or 2 s, whichever is longer.
+double settleWindow(const UpdateTrigger& trigger, bool learns);
+
+}  // namespace ejtune

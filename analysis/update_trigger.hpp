@@ -1,0 +1,32 @@
+// When an iteration of the learning scheme ends (SPEC §2).
+#pragma once
+
+#include <string>
+
+namespace ejtune {
+
+struct UpdateTrigger {
+  enum class Kind { timer, velocity, either };
+  Kind kind = Kind::timer;
+  double period = 3.0;      ///< T [s]: timer and either (the seed used 3 s)
+  double threshold = 1e-3;  ///< thr on ‖θ̇‖₂ [rad/s]: velocity and either
+  double min_dwell = 0.5;   ///< [s] an iteration lasts at least this long (velocity and either)
+
+  /// The velocity test, evaluated at the integrator's step ends.
+  bool velocityFires(double time_in_iteration, double motor_speed) const {
+    if (kind == Kind::timer) return false;
+    return time_in_iteration >= min_dwell && motor_speed < threshold;
+  }
+  bool hasTimer() const { return kind != Kind::velocity; }
+};
+
+inline std::string toString(UpdateTrigger::Kind kind) {
+  switch (kind) {
+    case UpdateTrigger::Kind::timer: return "timer";
+    case UpdateTrigger::Kind::velocity: return "velocity";
+    case UpdateTrigger::Kind::either: return "either";
+  }
+  return "timer";
+}
+
+}  // namespace ejtune

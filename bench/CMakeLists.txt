@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source ${bench_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ejtune_reports benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE EJTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endforeach()

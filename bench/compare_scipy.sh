@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Speed and agreement of `ejtune simulate` against the independent SciPy reference
+# (bench/reference/elastic_arm.py) on the seed "high" scenario (SPEC 7):
+#   seed arm, K from the file (14210, 29800, 13500), K_P 600,500,400, K_D 200 x3, beta 0.47,
+#   q0 (-pi/2, 0, 0) at rest, q_d (pi/4, 0, pi/2), timer T = 3 s, 12 s horizon.
+# Both run as whole processes (start-up included), several repetitions each.
+#
+# Usage: bench/compare_scipy.sh [BUILD_DIR]        (default: build)
+# Environment: RUNS (default 10), WARMUP (default 1), ARM (default arms/seed-3r.yaml),
+#              PYTHON (default /usr/bin/python3: Debian's, which has NumPy/SciPy/PyYAML).
+#              NO_HYPERFINE=1 forces the plain bash timing loop.
+# Prints both mean wall times, the ratio scipy/ejtune and the largest relative difference of
+# the per-update `error` values of the two JSON outputs.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${1:-build}"
+case "$BUILD" in /*) ;; *) BUILD="$ROOT/$BUILD" ;; esac
+EJTUNE="$BUILD/ejtune"
+ARM="${ARM:-$ROOT/arms/seed-3r.yaml}"
+PYTHON="${PYTHON:-/usr/bin/python3}"
+REFERENCE="$ROOT/bench/reference/elastic_arm.py"
+RUNS="${RUNS:-10}"
+WARMUP="${WARMUP:-1}"
+
+die() { echo "compare_scipy.sh: $*" >&2; exit 2; }
+[[ -x "$EJTUNE" ]] || die "no ejtune executable at $EJTUNE (build first, or pass the build dir)"
+[[ -f "$ARM" ]] || die "no arm file at $ARM"
+[[ -f "$REFERENCE" ]] || die "no reference at $REFERENCE"
+"$PYTHON" -c 'import numpy, scipy, yaml' 2>/dev/null \
+  || die "$PYTHON lacks numpy/scipy/yaml (apt-get install python3-numpy python3-scipy python3-yaml)"
+
+# shellcheck disable=SC2054  # the commas separate vector entries inside one argument
+SCENARIO=(--kp 600,500,400 --kd 200,200,200 --beta 0.47 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2)
+EJ_CMD=("$EJTUNE" simulate "$ARM" "${SCENARIO[@]}" --trigger timer --period 3 --duration 12 --json)
+PY_CMD=("$PYTHON" "$REFERENCE" "$ARM" "${SCENARIO[@]}" --period 3 --duration 12)
+
+WORK="$(mktemp -d "${TMPDIR:-/tmp}/compare_scipy.XXXXXX")"
+trap 'rm -rf "$WORK"' EXIT
+
+# One run each for the outputs (also checks both succeed before timing anything).
+"${EJ_CMD[@]}" > "$WORK/ejtune.json" || die "ejtune simulate failed (exit $?)"
+"${PY_CMD[@]}" > "$WORK/scipy.json" || die "reference failed (exit $?)"
+
+quote() { local out="" a; for a in "$@"; do out+="$(printf '%q' "$a") "; done; echo "${out% }"; }
+
+if [[ -z "${NO_HYPERFINE:-}" ]] && command -v hyperfine > /dev/null; then
+  hyperfine --style basic --warmup "$WARMUP" --runs "$RUNS" --export-json "$WORK/timing.json" \
+    -n ejtune "$(quote "${EJ_CMD[@]}") > /dev/null" \
+    -n scipy "$(quote "${PY_CMD[@]}") > /dev/null" >&2
+  read -r T_EJ T_PY < <("$PYTHON" - "$WORK/timing.json" <<'EOF'
+import json, sys
+results = {r["command"]: r["mean"] for r in json.load(open(sys.argv[1]))["results"]}
+print(results["ejtune"], results["scipy"])
+EOF
+)
+  TIMER=hyperfine
+else
+  mean_seconds() {   # mean wall time of RUNS runs of "$@" after WARMUP runs, in seconds
+    local i start end total=0
+    for ((i = 0; i < WARMUP; i++)); do "$@" > /dev/null; done
+    for ((i = 0; i < RUNS; i++)); do
+      start=$(date +%s%N); "$@" > /dev/null; end=$(date +%s%N)
+      total=$((total + end - start))
+    done
+    "$PYTHON" -c "print($total / 1e9 / $RUNS)"
+  }
+  T_EJ=$(mean_seconds "${EJ_CMD[@]}")
+  T_PY=$(mean_seconds "${PY_CMD[@]}")
+  TIMER="bash loop"
+fi
+
+"$PYTHON" - "$WORK/ejtune.json" "$WORK/scipy.json" "$T_EJ" "$T_PY" "$RUNS" "$TIMER" <<'EOF'
+import json, sys
+ej, py = (json.load(open(p)) for p in sys.argv[1:3])
+t_ej, t_py, runs, timer = float(sys.argv[3]), float(sys.argv[4]), sys.argv[5], sys.argv[6]
+print("scenario: seed high (T = 3 s, 12 s), %s runs each, timed with %s" % (runs, timer))
+print("ejtune simulate mean wall time: %.4f s" % t_ej)
+print("scipy reference mean wall time: %.4f s" % t_py)
+print("ratio scipy/ejtune:             %.1f" % (t_py / t_ej))
+e_ej = [u["error"] for u in ej["updates"]]
+e_py = [u["error"] for u in py["updates"]]
+print("per-update error ejtune: %s" % ", ".join("%.6g" % e for e in e_ej))
+print("per-update error scipy:  %s" % ", ".join("%.6g" % e for e in e_py))
+if len(e_ej) != len(e_py):
+    print("update counts differ: ejtune %d, scipy %d" % (len(e_ej), len(e_py)))
+    sys.exit(1)
+rel = max((abs(a - b) / abs(b) for a, b in zip(e_ej, e_py)), default=0.0)
+print("max relative difference of per-update error: %.3e" % rel)
+EOF

@@ -1,0 +1,86 @@
+// ejtune simulate: one closed-loop run (SPEC §2, §8).
+#include <fstream>
+#include <iostream>
+
+#include "analysis/iterative_controller.hpp"
+#include "analysis/pd_controller.hpp"
+#include "analysis/pd_gravity_controller.hpp"
+#include "analysis/pid_controller.hpp"
+#include "analysis/simulator.hpp"
+#include "cli/common.hpp"
+#include "model/input_error.hpp"
+
+namespace ejtune::cli {
+namespace {
+
+struct SimulateFlags {
+  ArmFlags arm;
+  GainFlags gains;
+  RunFlags run;
+  OutputFlags output;
+  std::string rtol, atol;
+};
+
+std::unique_ptr<Controller> makeController(const std::string& kind, const GainSet& set,
+                                           const Eigen::VectorXd& qd, const Eigen::VectorXd& ki,
+                                           const ElasticJointPlant& plant) {
+  if (kind == "iterative") return std::make_unique<IterativeController>(set.gains, qd, set.ramp);
+  if (kind == "pd") return std::make_unique<PdController>(set.gains, qd);
+  if (kind == "pd-gravity") return std::make_unique<PdGravityController>(set.gains, qd, plant);
+  if (kind == "pid") return std::make_unique<PidController>(set.gains, ki, qd);
+  throw InputError("--controller", 0, "--controller",
+                   "must be iterative, pd, pd-gravity or pid, not '" + kind + "'");
+}
+
+int run(const SimulateFlags& f) {
+  const Arm arm = loadArm(f.arm);
+  const int n = arm.dof();
+  const GainSet set = resolveGainSet(f.gains, n);
+  const Eigen::VectorXd q0 = parseVectorFlag(f.run.q0, n, "--q0");
+  const Eigen::VectorXd qd = parseVectorFlag(f.run.qd, n, "--qd");
+  SimulationOptions options;
+  options.trigger = set.trigger;
+  if (!f.run.duration.empty()) options.duration = parseScalarFlag(f.run.duration, "--duration");
+  if (!(options.duration > 0)) throw InputError("--duration", 0, "--duration", "must be positive");
+  if (!f.run.tol.empty()) options.tolerance = parseScalarFlag(f.run.tol, "--tol");
+  if (!(options.tolerance > 0)) throw InputError("--tol", 0, "--tol", "must be positive");
+  if (!f.rtol.empty()) options.relative_tolerance = parseScalarFlag(f.rtol, "--rtol");
+  if (!f.atol.empty()) options.absolute_tolerance = parseScalarFlag(f.atol, "--atol");
+  if (!f.run.torque_limit.empty()) {
+    options.torque_limit = parseVectorFlag(f.run.torque_limit, n, "--torque-limit");
+    if ((options.torque_limit.array() <= 0).any())
+      throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
+  }
+  const Eigen::VectorXd ki = f.run.ki.empty() ? Eigen::VectorXd(0.5 * set.gains.kp / set.gains.beta)
+                                              : parseVectorFlag(f.run.ki, n, "--ki");
+  const ElasticJointPlant plant(arm, parseDriveModel(f.run.model));
+  auto controller = makeController(f.run.controller, set, qd, ki, plant);
+  const std::string out = prepareOutDir(f.output);
+  options.record_series = !out.empty();
+
+  const SimulationResult result = simulate(plant, *controller, plant.restingState(q0), qd, options);
+
+  nlohmann::json json = result.toJson();
+  if (!out.empty()) {
+    result.series.writeCsv(out + "/timeseries.csv", qd);
+    std::ofstream(out + "/summary.json") << json.dump(2) << "\n";
+    std::cerr << "simulate: wrote " << out << "/timeseries.csv and summary.json\n";
+  }
+  emit(f.output, json, result.fullReport());
+  return kSuccess;
+}
+
+const Registrar registrar({30, [](CLI::App& app) -> std::function<int()> {
+  auto flags = std::make_shared<SimulateFlags>();
+  CLI::App* sub = app.add_subcommand("simulate", "run the closed loop on the full elastic-joint model");
+  addArmFlags(sub, flags->arm);
+  addGainFlags(sub, flags->gains, true);
+  addRunFlags(sub, flags->run);
+  sub->add_option("--rtol", flags->rtol, "integrator relative tolerance (default 1e-10)");
+  sub->add_option("--atol", flags->atol, "integrator absolute tolerance (default 1e-10)");
+  addOutputFlags(sub, flags->output);
+  return [flags] { return run(*flags); };
+}});
+
+}  // namespace
+}  // namespace ejtune::cli

@@ -1,0 +1,138 @@
+#include "cli/common.hpp"
+
+#include <filesystem>
+#include <iostream>
+
+#include "model/arm_file.hpp"
+#include "model/expression.hpp"
+#include "model/input_error.hpp"
+
+namespace ejtune::cli {
+
+void addOutputFlags(CLI::App* sub, OutputFlags& flags) {
+  sub->add_flag("--json", flags.json, "print one JSON object on stdout (progress goes to stderr)");
+  sub->add_option("--out", flags.out_dir, "directory for files (CSV, figures, summary.json)");
+}
+
+void emit(const OutputFlags& flags, const nlohmann::json& json, const std::string& text) {
+  if (flags.json)
+    std::cout << json.dump(2) << std::endl;
+  else
+    std::cout << text << std::endl;
+}
+
+std::string prepareOutDir(const OutputFlags& flags) {
+  if (flags.out_dir.empty()) return "";
+  std::error_code ec;
+  std::filesystem::create_directories(flags.out_dir, ec);
+  if (ec) throw InputError(flags.out_dir, 0, "--out", "cannot create the directory: " + ec.message());
+  return flags.out_dir;
+}
+
+void addArmFlags(CLI::App* sub, ArmFlags& flags) {
+  sub->add_option("ARM", flags.path, "arm file (YAML, SPEC §9)")->required();
+  sub->add_option("--stiffness", flags.stiffness, "joint stiffness K1,K2,... [Nm/rad], overrides the arm file");
+}
+
+Arm loadArm(const ArmFlags& flags) {
+  Arm arm = loadArmFile(flags.path);
+  if (!flags.stiffness.empty()) {
+    const Eigen::VectorXd K = parseVectorFlag(flags.stiffness, arm.dof(), "--stiffness");
+    for (int i = 0; i < K.size(); ++i)
+      if (!(K[i] > 0.0)) throw InputError("--stiffness", 0, "--stiffness", "every stiffness must be positive");
+    arm = arm.withStiffness(K);
+  }
+  return arm;
+}
+
+Eigen::VectorXd parseVectorFlag(const std::string& text, int n, const std::string& flag) {
+  std::vector<double> values;
+  try {
+    values = evaluateList(text);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(flag, 0, flag, e.what());
+  }
+  if (values.size() == 1) return Eigen::VectorXd::Constant(n, values[0]);
+  if (static_cast<int>(values.size()) != n)
+    throw InputError(flag, 0, flag,
+                     "needs " + std::to_string(n) + " comma-separated values (one per joint) or one, got " +
+                         std::to_string(values.size()));
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
+}
+
+double parseScalarFlag(const std::string& text, const std::string& flag) {
+  try {
+    return evaluateExpression(text);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(flag, 0, flag, e.what());
+  }
+}
+
+void addGainFlags(CLI::App* sub, GainFlags& flags, bool with_trigger) {
+  sub->add_option("--kp", flags.kp, "K_P, diagonal: K1,K2,... or one value for all");
+  sub->add_option("--kd", flags.kd, "K_D, diagonal");
+  sub->add_option("--beta", flags.beta, "β > 0 (the PD acts with K_P/β)");
+  sub->add_option("--gamma", flags.gamma, "γ, the design number of conditions (a) and (d)");
+  sub->add_option("--gains", flags.gains_file, "gains file (YAML, as `tune --out` writes); flags override it");
+  if (!with_trigger) return;
+  sub->add_option("--trigger", flags.trigger, "when an iteration ends: timer|velocity|either (default timer)");
+  sub->add_option("--period", flags.period, "timer period T [s] (default 3)");
+  sub->add_option("--threshold", flags.threshold, "velocity threshold on ‖θ̇‖ [rad/s] (default 1e-3)");
+  sub->add_option("--min-dwell", flags.min_dwell, "shortest iteration for velocity/either [s] (default 0.5)");
+  sub->add_option("--ramp", flags.ramp, "reference ramp time S [s] (default 0: a step)");
+}
+
+GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
+  GainSet set;
+  bool have_kp = false, have_kd = false, have_beta = false;
+  if (!flags.gains_file.empty()) {
+    set = readGainSet(flags.gains_file, n);
+    have_kp = have_kd = have_beta = true;
+  }
+  if (!flags.kp.empty()) set.gains.kp = parseVectorFlag(flags.kp, n, "--kp"), have_kp = true;
+  if (!flags.kd.empty()) set.gains.kd = parseVectorFlag(flags.kd, n, "--kd"), have_kd = true;
+  if (!flags.beta.empty()) set.gains.beta = parseScalarFlag(flags.beta, "--beta"), have_beta = true;
+  if (require) {
+    if (!have_kp) throw InputError("--kp", 0, "--kp", "is required (or --gains FILE)");
+    if (!have_kd) throw InputError("--kd", 0, "--kd", "is required (or --gains FILE)");
+    if (!have_beta) throw InputError("--beta", 0, "--beta", "is required (or --gains FILE)");
+  }
+  if (have_kp && (set.gains.kp.array() <= 0).any()) throw InputError("--kp", 0, "--kp", "K_P must be positive");
+  if (have_kd && (set.gains.kd.array() < 0).any()) throw InputError("--kd", 0, "--kd", "K_D must be non-negative");
+  if (have_beta && !(set.gains.beta > 0)) throw InputError("--beta", 0, "--beta", "β must be positive");
+  if (!flags.gamma.empty()) set.gamma = parseScalarFlag(flags.gamma, "--gamma");
+  if (!flags.trigger.empty()) {
+    if (flags.trigger == "timer") set.trigger.kind = UpdateTrigger::Kind::timer;
+    else if (flags.trigger == "velocity") set.trigger.kind = UpdateTrigger::Kind::velocity;
+    else if (flags.trigger == "either") set.trigger.kind = UpdateTrigger::Kind::either;
+    else throw InputError("--trigger", 0, "--trigger", "must be timer, velocity or either, not '" + flags.trigger + "'");
+  }
+  if (!flags.period.empty()) set.trigger.period = parseScalarFlag(flags.period, "--period");
+  if (!flags.threshold.empty()) set.trigger.threshold = parseScalarFlag(flags.threshold, "--threshold");
+  if (!flags.min_dwell.empty()) set.trigger.min_dwell = parseScalarFlag(flags.min_dwell, "--min-dwell");
+  if (!flags.ramp.empty()) set.ramp = parseScalarFlag(flags.ramp, "--ramp");
+  if (!(set.trigger.period > 0)) throw InputError("--period", 0, "--period", "must be positive");
+  if (!(set.trigger.threshold > 0)) throw InputError("--threshold", 0, "--threshold", "must be positive");
+  if (!(set.trigger.min_dwell >= 0)) throw InputError("--min-dwell", 0, "--min-dwell", "must be non-negative");
+  if (!(set.ramp >= 0)) throw InputError("--ramp", 0, "--ramp", "must be non-negative");
+  return set;
+}
+
+void addRunFlags(CLI::App* sub, RunFlags& flags) {
+  sub->add_option("--q0", flags.q0, "initial link position, at rest with θ0 = q0 + K⁻¹g(q0) [rad]")->required();
+  sub->add_option("--qd", flags.qd, "desired link position q_d [rad]")->required();
+  sub->add_option("--duration", flags.duration, "horizon [s] (default 12)");
+  sub->add_option("--tol", flags.tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
+  sub->add_option("--torque-limit", flags.torque_limit, "largest |u_j| the motors give, L1,..,LN [Nm]");
+  sub->add_option("--controller", flags.controller, "iterative|pd|pd-gravity|pid (default iterative)");
+  sub->add_option("--model", flags.model, "reduced|complete (default reduced)");
+  sub->add_option("--ki", flags.ki, "PID integral gain K_I (default 0.5·K_P/β) [Nm/(rad s)]");
+}
+
+DriveModel parseDriveModel(const std::string& text) {
+  if (text == "reduced") return DriveModel::reduced;
+  if (text == "complete") return DriveModel::complete;
+  throw InputError("--model", 0, "--model", "must be reduced or complete, not '" + text + "'");
+}
+
+}  // namespace ejtune::cli

@@ -1,0 +1,66 @@
+// What an arm *is* (SPEC §1, §9): its rigid multibody model plus the elastic drive of each joint.
+// Immutable once loaded; analyses read it and never change it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/planar_arm.hpp"
+#include "model/rigid_body_model.hpp"
+
+namespace ejtune {
+
+/// Per-joint drive data, all N-vectors in chain order, SI units on the link side.
+struct JointDrives {
+  Eigen::VectorXd stiffness;       ///< K = diag(k_i) > 0 [Nm/rad]
+  Eigen::VectorXd rotor_inertia;   ///< B = diag(b_i) > 0 [kg m²], reflected to the link side
+  Eigen::VectorXd damping;         ///< D ≥ 0, spring damping [Nm s/rad]
+  Eigen::VectorXd link_friction;   ///< F_q ≥ 0, viscous [Nm s/rad]
+  Eigen::VectorXd motor_friction;  ///< F_θ ≥ 0, viscous [Nm s/rad]
+  Eigen::VectorXd reduction;       ///< n_i > 0, complete model only (default 100)
+  Eigen::VectorXd rotor_mass;      ///< kg, a point mass at joint i (planar arms)
+};
+
+/// Box of joint positions [lower_i, upper_i]; absent means the whole torus.
+struct JointLimits {
+  Eigen::VectorXd lower;
+  Eigen::VectorXd upper;
+};
+
+enum class ArmKind { planar, urdf };
+
+struct Arm {
+  std::string name;
+  ArmKind kind = ArmKind::planar;
+  std::string source_file;  ///< the arm file it came from ("" when built in code)
+  std::string urdf_file;    ///< resolved URDF path, kind urdf only
+  double gravity = 9.81;    ///< g0 [m/s²]
+  std::vector<PlanarLink> links;  ///< planar arms only
+  JointDrives drives;
+  std::optional<JointLimits> limits;  ///< the α domain when given
+  std::shared_ptr<const RigidBodyModel> rigid;
+
+  int dof() const { return rigid ? rigid->dof() : 0; }
+  /// The closed-form planar model, or nullptr for other kinds.
+  const PlanarArm* planar() const { return dynamic_cast<const PlanarArm*>(rigid.get()); }
+  /// A copy with K replaced (the `--stiffness` flag, stiffness scans).
+  Arm withStiffness(const Eigen::VectorXd& stiffness) const {
+    Arm copy = *this;
+    copy.drives.stiffness = stiffness;
+    return copy;
+  }
+};
+
+/// Default drive data for an N-joint arm: D = F_q = F_θ = 0, n = 100, no rotor masses.
+JointDrives defaultDrives(int n);
+
+/// A planar arm built in code (tests, examples): K and B given, the rest default.
+Arm makePlanarArm(std::string name, std::vector<PlanarLink> links, double gravity,
+                  const Eigen::VectorXd& stiffness, const Eigen::VectorXd& rotor_inertia);
+
+/// Rebuilds arm.rigid after links, gravity or rotor masses changed (planar arms).
+void rebuildPlanarModel(Arm& arm);
+
+}  // namespace ejtune

@@ -1,0 +1,229 @@
+#include "model/arm_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "model/input_error.hpp"
+#include "model/urdf_chain.hpp"
+
+namespace ejtune {
+
+namespace {
+
+// A field reader that knows where it is, so that every message can name file, line and field.
+class Reader {
+ public:
+  explicit Reader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& field,
+                         const std::string& what) const {
+    const int line = node.IsDefined() ? node.Mark().line + 1 : 0;
+    throw InputError(path_, line, field, what);
+  }
+
+  void requireMap(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsMap()) fail(node, field, "must be a mapping of keys to values");
+  }
+
+  void rejectUnknownKeys(const YAML::Node& node, const std::string& prefix,
+                         const std::set<std::string>& allowed) const {
+    for (const auto& entry : node) {
+      const std::string key = entry.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw InputError(path_, entry.first.Mark().line + 1, prefix + key,
+                         "unknown key (allowed: " + list + ")");
+      }
+    }
+  }
+
+  double number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "must be a number");
+    double value = 0.0;
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, field, "must be a number, not '" + node.Scalar() + "'");
+    }
+    if (!std::isfinite(value)) fail(node, field, "must be finite, not '" + node.Scalar() + "'");
+    return value;
+  }
+
+  double positive(const YAML::Node& node, const std::string& field) const {
+    const double value = number(node, field);
+    if (value <= 0.0) fail(node, field, "must be positive, got " + node.Scalar());
+    return value;
+  }
+
+  std::string text(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "must be a string");
+    return node.Scalar();
+  }
+
+  enum class Sign { any, nonnegative, positive };
+
+  Eigen::VectorXd vector(const YAML::Node& node, const std::string& field, int n,
+                         Sign sign) const {
+    if (!node.IsSequence()) fail(node, field, "must be a list of " + std::to_string(n) + " numbers");
+    if (static_cast<int>(node.size()) != n)
+      fail(node, field,
+           "must have " + std::to_string(n) + " entries (one per joint), has " +
+               std::to_string(node.size()));
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) {
+      const std::string f = field + "[" + std::to_string(i) + "]";
+      v[i] = number(node[i], f);
+      if (sign == Sign::positive && v[i] <= 0.0)
+        fail(node[i], f, "must be positive, got " + node[i].Scalar());
+      if (sign == Sign::nonnegative && v[i] < 0.0)
+        fail(node[i], f, "must be non-negative, got " + node[i].Scalar());
+    }
+    return v;
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+PlanarLink readLink(const Reader& r, const YAML::Node& node, int index) {
+  const std::string prefix = "links[" + std::to_string(index) + "].";
+  r.requireMap(node, "links[" + std::to_string(index) + "]");
+  r.rejectUnknownKeys(node, prefix, {"length", "mass", "com", "inertia"});
+  if (!node["length"]) r.fail(node, prefix + "length", "is required");
+  if (!node["mass"]) r.fail(node, prefix + "mass", "is required");
+  PlanarLink link;
+  link.length = r.positive(node["length"], prefix + "length");
+  link.mass = r.positive(node["mass"], prefix + "mass");
+  link.com_along = link.length / 2.0;
+  link.com_across = 0.0;
+  if (const YAML::Node com = node["com"]) {
+    if (com.IsSequence()) {
+      if (com.size() != 2) r.fail(com, prefix + "com", "must be a number or a pair [along, across]");
+      link.com_along = r.number(com[0], prefix + "com[0]");
+      link.com_across = r.number(com[1], prefix + "com[1]");
+    } else {
+      link.com_along = r.number(com, prefix + "com");
+    }
+  }
+  link.inertia = link.mass * link.length * link.length / 12.0;
+  if (const YAML::Node inertia = node["inertia"]) {
+    link.inertia = r.number(inertia, prefix + "inertia");
+    if (link.inertia < 0.0) r.fail(inertia, prefix + "inertia", "must be non-negative");
+  }
+  return link;
+}
+
+void readJoints(const Reader& r, const YAML::Node& joints, int n, Arm& arm) {
+  r.requireMap(joints, "joints");
+  r.rejectUnknownKeys(joints, "joints.",
+                      {"stiffness", "rotor_inertia", "damping", "link_friction", "motor_friction",
+                       "limits", "reduction", "rotor_mass"});
+  using Sign = Reader::Sign;
+  JointDrives d = defaultDrives(n);
+  if (!joints["stiffness"]) r.fail(joints, "joints.stiffness", "is required");
+  if (!joints["rotor_inertia"]) r.fail(joints, "joints.rotor_inertia", "is required");
+  d.stiffness = r.vector(joints["stiffness"], "joints.stiffness", n, Sign::positive);
+  d.rotor_inertia = r.vector(joints["rotor_inertia"], "joints.rotor_inertia", n, Sign::positive);
+  if (joints["damping"]) d.damping = r.vector(joints["damping"], "joints.damping", n, Sign::nonnegative);
+  if (joints["link_friction"])
+    d.link_friction = r.vector(joints["link_friction"], "joints.link_friction", n, Sign::nonnegative);
+  if (joints["motor_friction"])
+    d.motor_friction =
+        r.vector(joints["motor_friction"], "joints.motor_friction", n, Sign::nonnegative);
+  if (joints["reduction"]) d.reduction = r.vector(joints["reduction"], "joints.reduction", n, Sign::positive);
+  if (joints["rotor_mass"])
+    d.rotor_mass = r.vector(joints["rotor_mass"], "joints.rotor_mass", n, Sign::nonnegative);
+  arm.drives = d;
+
+  if (const YAML::Node limits = joints["limits"]) {
+    if (!limits.IsSequence() || static_cast<int>(limits.size()) != n)
+      r.fail(limits, "joints.limits", "must be a list of " + std::to_string(n) + " pairs [lower, upper]");
+    JointLimits box{Eigen::VectorXd(n), Eigen::VectorXd(n)};
+    for (int i = 0; i < n; ++i) {
+      const std::string f = "joints.limits[" + std::to_string(i) + "]";
+      if (!limits[i].IsSequence() || limits[i].size() != 2) r.fail(limits[i], f, "must be a pair [lower, upper]");
+      box.lower[i] = r.number(limits[i][0], f + "[0]");
+      box.upper[i] = r.number(limits[i][1], f + "[1]");
+      if (!(box.lower[i] < box.upper[i])) r.fail(limits[i], f, "lower must be below upper");
+    }
+    arm.limits = box;
+  }
+}
+
+}  // namespace
+
+Arm parseArmYaml(const std::string& text, const std::string& path) {
+  const Reader r(path);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(path, 1, "", "an arm file must be a YAML mapping (SPEC §9)");
+  r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints"});
+
+  Arm arm;
+  arm.source_file = path;
+  arm.name = root["name"] ? r.text(root["name"], "name")
+                          : std::filesystem::path(path).stem().string();
+  const std::string kind = root["kind"] ? r.text(root["kind"], "kind") : "planar";
+  if (kind != "planar" && kind != "urdf")
+    r.fail(root["kind"], "kind", "must be 'planar' or 'urdf', not '" + kind + "'");
+  arm.kind = kind == "planar" ? ArmKind::planar : ArmKind::urdf;
+  arm.gravity = root["gravity"] ? r.number(root["gravity"], "gravity") : 9.81;
+  if (arm.gravity < 0.0) r.fail(root["gravity"], "gravity", "must be non-negative (g0 along −y or −z)");
+  if (!root["joints"]) throw InputError(path, 0, "joints", "is required");
+
+  if (arm.kind == ArmKind::planar) {
+    if (root["urdf"]) r.fail(root["urdf"], "urdf", "only for kind: urdf");
+    const YAML::Node links = root["links"];
+    if (!links) throw InputError(path, 0, "links", "is required for a planar arm");
+    if (!links.IsSequence() || links.size() == 0)
+      r.fail(links, "links", "must be a non-empty list of links");
+    if (links.size() > static_cast<size_t>(kMaxDof))
+      r.fail(links, "links", "at most " + std::to_string(kMaxDof) + " links are supported");
+    for (size_t i = 0; i < links.size(); ++i) arm.links.push_back(readLink(r, links[i], static_cast<int>(i)));
+    const int n = static_cast<int>(arm.links.size());
+    readJoints(r, root["joints"], n, arm);
+    rebuildPlanarModel(arm);
+  } else {
+    if (root["links"]) r.fail(root["links"], "links", "a urdf arm takes its links from the URDF");
+    if (!root["urdf"]) throw InputError(path, 0, "urdf", "is required for kind: urdf");
+    const std::string rel = r.text(root["urdf"], "urdf");
+    std::filesystem::path urdf = rel;
+    if (urdf.is_relative()) urdf = std::filesystem::path(path).parent_path() / urdf;
+    if (!std::filesystem::is_regular_file(urdf))
+      r.fail(root["urdf"], "urdf", "file not found: " + urdf.string());
+    arm.urdf_file = urdf.string();
+    // The chain's joint count fixes N; rotor masses are read after we know it.
+    UrdfChainInfo chain = loadUrdfChain(arm.urdf_file, arm.gravity, {}, path);
+    const int n = chain.model->dof();
+    readJoints(r, root["joints"], n, arm);
+    if (arm.drives.rotor_mass.any()) {
+      const auto& m = arm.drives.rotor_mass;
+      chain = loadUrdfChain(arm.urdf_file, arm.gravity, std::vector<double>(m.data(), m.data() + n), path);
+    }
+    arm.rigid = chain.model;
+    if (!arm.limits && chain.has_limits) arm.limits = JointLimits{chain.lower, chain.upper};
+  }
+  return arm;
+}
+
+Arm loadArmFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open the arm file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parseArmYaml(buffer.str(), path);
+}
+
+}  // namespace ejtune

@@ -1,0 +1,25 @@
+// Spatial serial arms from URDF (SPEC §1, "Spatial serial arms"): revolute joints, fixed joints
+// merged into their parent, gravity along −z of the root link.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/rigid_body_model.hpp"
+
+namespace ejtune {
+
+struct UrdfChainInfo {
+  std::shared_ptr<const RigidBodyModel> model;
+  std::vector<std::string> joint_names;          ///< revolute joints in chain order
+  Eigen::VectorXd lower, upper;                  ///< the URDF's limits (±inf where none)
+  bool has_limits = false;                       ///< every joint carries a limit
+};
+
+/// Loads a URDF file as a serial chain. `gravity` is g0 [m/s²]. `rotor_mass` (may be empty)
+/// adds a point mass at each joint origin. Throws InputError naming `arm_file` for bad chains.
+UrdfChainInfo loadUrdfChain(const std::string& urdf_path, double gravity,
+                            const std::vector<double>& rotor_mass, const std::string& arm_file);
+
+}  // namespace ejtune

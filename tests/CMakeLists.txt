@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per *_test.cpp file, so that each test file reads as a specification of one part.
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${test_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ejtune_reports GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    EJTUNE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EJTUNE_BINARY="$<TARGET_FILE:ejtune>")
+  add_dependencies(${name} ejtune)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Scripted tests (whole-command checks, the independent Python reference).
+file(GLOB script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
+foreach(script ${script_tests})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ejtune> ${CMAKE_SOURCE_DIR})
+endforeach()
