@@ -205,8 +205,9 @@ std::string ConditionsResult::fullReport() const {
   else
     s << " (no guarantee; the formula (γβ+1)/(γ−1−γβ) gives "
       << (std::isfinite(rho_formula) ? number(rho_formula) : std::string("∞ (denominator ≤ 0)")) << ")\n";
-  s << "  smallest changes: stiffness scale > " << number(min_stiffness_scale) << " for any γ to exist; every K_P > "
-    << number(min_kp) << " (scale > " << number(min_kp_scale) << ")";
+  s << "  thresholds: any γ needs the stiffness scaled by > " << number(min_stiffness_scale)
+    << (feasible ? " (met)" : " (NOT met)") << "; (b) needs every K_P > " << number(min_kp) << " (scale > "
+    << number(min_kp_scale) << (conditions[1].holds ? ", met)" : ", NOT met)");
   return s.str();
 }
 

@@ -1,0 +1,100 @@
+#include "analysis/check.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "analysis/simulation_result.hpp"  // toJsonArray
+
+namespace ejtune {
+
+namespace {
+
+// Fills the α fields: a given number, or the bracket from computeAlpha.
+void resolveAlpha(const Arm& arm, const CheckOptions& options, CheckResult& r) {
+  if (options.alpha) {
+    r.alpha_source = "given";
+    r.alpha_lower = r.alpha_upper = r.alpha = *options.alpha;
+    r.alpha_certified = false;
+  } else {
+    throw std::invalid_argument("α is not given and its computation (analysis/alpha.hpp) is not available yet");
+  }
+  if (!(r.alpha > 0.0) || !std::isfinite(r.alpha))
+    throw std::invalid_argument("α must be positive and finite, got " + std::to_string(r.alpha));
+}
+
+}  // namespace
+
+CheckResult runCheck(const Arm& arm, const IterativeGains& gains, const CheckOptions& options) {
+  CheckResult r;
+  r.arm = arm.name;
+  r.stiffness = arm.drives.stiffness;
+  r.gains = gains;
+  resolveAlpha(arm, options, r);
+  r.conditions = checkConditions(arm.drives.stiffness, gains, r.alpha, options.conditions);
+  if (options.global_gain) r.global_gain = estimateGlobalGain(arm, gains, r.alpha, options.global);
+  if (options.q_desired) {
+    const Eigen::VectorXd q0 = options.q0 ? *options.q0 : *options.q_desired;
+    r.statics = iterateStaticMap(arm, gains, q0, *options.q_desired, r.alpha, options.static_map);
+  }
+  return r;
+}
+
+nlohmann::json CheckResult::toJson() const {
+  nlohmann::json j = conditions.toJson();  // conditions, all_hold, alpha, gamma_max, beta_max, rho_bound, ...
+  j["alpha"] = alpha;
+  j["alpha_bracket"] = {{"lower", alpha_lower},
+                        {"upper", std::isfinite(alpha_upper) ? nlohmann::json(alpha_upper) : nlohmann::json()},
+                        {"certified", alpha_certified},
+                        {"source", alpha_source}};
+  if (!alpha_details.is_null()) j["alpha_bracket"]["details"] = alpha_details;
+  if (global_gain) j["global_gain"] = global_gain->toJson();
+  if (statics) j["static"] = statics->toJson();
+  // Which number is a proof and which an estimate (see the headers of each part).
+  j["proven"] = {{"rho_bound", conditions.guarantee},
+                 {"rho_bound_needs", alpha_certified ? "nothing more (α certified)"
+                                                     : "α to be an upper bound on sup‖∂g/∂q‖₂"},
+                 {"series_bound", global_gain ? global_gain->contractsProven() : false},
+                 {"global_gain_estimate", false},
+                 {"rho_local", false}};
+  j["arm"] = arm;
+  j["stiffness"] = toJsonArray(stiffness);
+  j["kp"] = toJsonArray(gains.kp);
+  j["beta"] = gains.beta;
+  return j;
+}
+
+std::string CheckResult::briefReport() const {
+  std::ostringstream s;
+  s.precision(6);
+  s << "α = " << alpha << " (" << alpha_source << "); " << conditions.briefReport();
+  if (global_gain) s << "\n" << global_gain->briefReport();
+  if (statics) s << "\n" << statics->briefReport();
+  return s.str();
+}
+
+std::string CheckResult::fullReport() const {
+  std::ostringstream s;
+  s.precision(6);
+  s << "check " << arm << ": K = [";
+  for (int i = 0; i < stiffness.size(); ++i) s << (i ? ", " : "") << stiffness[i];
+  s << "], K_P = [";
+  for (int i = 0; i < gains.kp.size(); ++i) s << (i ? ", " : "") << gains.kp[i];
+  s << "], β = " << gains.beta << "\n";
+  s << "α = " << alpha << " (" << alpha_source;
+  if (alpha_source == "computed")
+    s << ": bracket [" << alpha_lower << ", " << alpha_upper << "], "
+      << (alpha_certified ? "upper end certified" : "upper end NOT certified");
+  else
+    s << " by the user, taken as an upper bound";
+  s << ")\n\n" << conditions.fullReport() << "\n";
+  if (global_gain) s << "\n" << global_gain->fullReport() << "\n";
+  if (statics) s << "\n" << statics->fullReport() << "\n";
+  s << "\nProven: ρ_bound " << (conditions.guarantee ? "(conditions hold)" : "— no guarantee (conditions fail)");
+  if (global_gain)
+    s << "; series bound " << (global_gain->contractsProven() ? "< 1 (global contraction)" : "≥ 1 (proves nothing)");
+  s << ". Estimated: the sampled global gain. Exact but local: ρ_local (rate near q_d).";
+  return s.str();
+}
+
+}  // namespace ejtune
