@@ -18,8 +18,8 @@ struct SimulationOptions {
   double duration = 12.0;       ///< horizon [s]
   double tolerance = 1e-3;      ///< convergence: ‖q − q_d‖∞ ≤ tolerance [rad]
   UpdateTrigger trigger;        ///< when iterations end (learning controllers only)
-  double absolute_tolerance = 1e-10;  ///< integrator, per state component
-  double relative_tolerance = 1e-10;  ///< integrator
+  double absolute_tolerance = 1e-9;  ///< integrator, per state component (final q good to ~1e-10 rad on the seed runs)
+  double relative_tolerance = 1e-9;  ///< integrator
   double max_step = 0.05;       ///< largest integration step [s]
   Eigen::VectorXd torque_limit; ///< |u_j| ≤ L_j when not empty (the motor saturates)
   bool record_series = false;   ///< keep the time series (for CSV and figures)

@@ -76,8 +76,8 @@ const Registrar registrar({30, [](CLI::App& app) -> std::function<int()> {
   addArmFlags(sub, flags->arm);
   addGainFlags(sub, flags->gains, true);
   addRunFlags(sub, flags->run);
-  sub->add_option("--rtol", flags->rtol, "integrator relative tolerance (default 1e-10)");
-  sub->add_option("--atol", flags->atol, "integrator absolute tolerance (default 1e-10)");
+  sub->add_option("--rtol", flags->rtol, "integrator relative tolerance (default 1e-9)");
+  sub->add_option("--atol", flags->atol, "integrator absolute tolerance (default 1e-9)");
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});

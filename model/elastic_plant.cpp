@@ -23,10 +23,8 @@ ElasticJointPlant::ElasticJointPlant(const Arm& arm, DriveModel model)
   }
 }
 
-void ElasticJointPlant::fullInertia(const ConstVecRef& q, Mat2N& A) const {
+void ElasticJointPlant::fullInertia(const MatN& M, Mat2N& A) const {
   A.setZero(2 * n_, 2 * n_);
-  MatN M(n_, n_);
-  rigid_->massMatrix(q, M);
   A.topLeftCorner(n_, n_) = M + rotor_link_inertia_;
   A.topRightCorner(n_, n_) = coupling_;
   A.bottomLeftCorner(n_, n_) = coupling_.transpose();
@@ -40,13 +38,13 @@ void ElasticJointPlant::derivatives(const double* x, const double* u, double* dx
   const auto& K = drives_.stiffness;
   const auto& D = drives_.damping;
 
-  VecN c(n_), g(n_);
-  rigid_->coriolis(q, qdot, c);
-  rigid_->gravity(q, g);
-  const VecN deflection = q - theta;       // q − θ
+  MatN M(n_, n_);
+  VecN bias(n_);  // c(q, q̇) + g(q)
+  rigid_->massMatrixAndBias(q, qdot, M, bias);
+  const VecN deflection = q - theta;  // q − θ
   const VecN relative_rate = qdot - thetadot;
   Vec2N rhs(2 * n_);
-  rhs.head(n_) = -c - g - K.cwiseProduct(deflection) - drives_.link_friction.cwiseProduct(qdot) -
+  rhs.head(n_) = -bias - K.cwiseProduct(deflection) - drives_.link_friction.cwiseProduct(qdot) -
                  D.cwiseProduct(relative_rate);
   rhs.tail(n_) = torque + K.cwiseProduct(deflection) -
                  drives_.motor_friction.cwiseProduct(thetadot) + D.cwiseProduct(relative_rate);
@@ -55,13 +53,11 @@ void ElasticJointPlant::derivatives(const double* x, const double* u, double* dx
   out.head(n_) = qdot;
   out.segment(n_, n_) = thetadot;
   if (model_ == DriveModel::reduced) {
-    MatN M(n_, n_);
-    rigid_->massMatrix(q, M);
     out.segment(2 * n_, n_) = Eigen::LLT<MatN>(M).solve(rhs.head(n_));
     out.tail(n_) = rhs.tail(n_).cwiseQuotient(drives_.rotor_inertia);
   } else {
     Mat2N A(2 * n_, 2 * n_);
-    fullInertia(q, A);
+    fullInertia(M, A);
     out.tail(2 * n_) = Eigen::LLT<Mat2N>(A).solve(rhs);
   }
 }
@@ -69,8 +65,10 @@ void ElasticJointPlant::derivatives(const double* x, const double* u, double* dx
 double ElasticJointPlant::energy(const double* x) const {
   using Map = Eigen::Map<const Eigen::VectorXd>;
   const Map q(x, n_), theta(x + n_, n_), rates(x + 2 * n_, 2 * n_);
+  MatN M(n_, n_);
+  rigid_->massMatrix(q, M);
   Mat2N A(2 * n_, 2 * n_);
-  fullInertia(q, A);
+  fullInertia(M, A);
   const VecN deflection = q - theta;
   return 0.5 * rates.dot(A * rates) + rigid_->potential(q) +
          0.5 * deflection.dot(drives_.stiffness.cwiseProduct(deflection));

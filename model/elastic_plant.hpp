@@ -44,7 +44,8 @@ class ElasticJointPlant {
   Eigen::VectorXd restingState(const Eigen::VectorXd& q) const;
 
  private:
-  void fullInertia(const ConstVecRef& q, Mat2N& A) const;
+  // The 2N×2N inertia [[M + Σ I_ri 1_{<i}1_{<i}ᵀ, S], [Sᵀ, B]] from the link inertia M(q).
+  void fullInertia(const MatN& M, Mat2N& A) const;
 
   int n_;
   DriveModel model_;

@@ -6,18 +6,17 @@ namespace ejtune {
 
 namespace {
 
-// Absolute link angles φ_i = q_1 + … + q_i.
-VecN absoluteAngles(const ConstVecRef& q) {
-  VecN phi(q.size());
-  double sum = 0.0;
-  for (int i = 0; i < q.size(); ++i) phi[i] = (sum += q[i]);
-  return phi;
-}
-
 // z × r for a planar vector r: the velocity of a point at r from a joint per unit joint rate.
 Eigen::Vector2d perp(const Eigen::Vector2d& r) { return {-r.y(), r.x()}; }
 
 }  // namespace
+
+struct PlanarArm::Kinematics {
+  int n = 0;
+  double cos_phi[kMaxDof], sin_phi[kMaxDof];  // of the absolute angles φ_i = q_1 + … + q_i
+  Eigen::Vector2d joint[kMaxDof];              // o_i
+  Eigen::Vector2d com_offset[kMaxDof];         // r_i: centre of mass of link i minus o_i
+};
 
 PlanarArm::PlanarArm(std::vector<PlanarLink> links, double gravity, std::vector<double> rotor_mass)
     : links_(std::move(links)), rotor_mass_(std::move(rotor_mass)), gravity_(gravity) {
@@ -33,100 +32,126 @@ PlanarArm::PlanarArm(std::vector<PlanarLink> links, double gravity, std::vector<
   }
 }
 
-double PlanarArm::potential(const ConstVecRef& q) const {
-  const VecN phi = absoluteAngles(q);
-  double U = 0.0;
-  for (int j = 0; j < dof(); ++j)
-    U += moment_sin_[j] * std::sin(phi[j]) + moment_cos_[j] * std::cos(phi[j]);
-  return U;
-}
-
-void PlanarArm::gravity(const ConstVecRef& q, VecRef g) const {
-  const VecN phi = absoluteAngles(q);
-  double tail = 0.0;  // Σ_{j≥k}, accumulated from the tip
-  for (int k = dof() - 1; k >= 0; --k) {
-    tail += moment_sin_[k] * std::cos(phi[k]) - moment_cos_[k] * std::sin(phi[k]);
-    g[k] = tail;
+void PlanarArm::kinematics(const ConstVecRef& q, Kinematics& k) const {
+  k.n = dof();
+  double phi = 0.0;
+  Eigen::Vector2d o = Eigen::Vector2d::Zero();
+  for (int i = 0; i < k.n; ++i) {
+    phi += q[i];
+    k.cos_phi[i] = std::cos(phi);
+    k.sin_phi[i] = std::sin(phi);
+    const Eigen::Vector2d e(k.cos_phi[i], k.sin_phi[i]);
+    k.joint[i] = o;
+    k.com_offset[i] = links_[i].com_along * e + links_[i].com_across * perp(e);
+    o += links_[i].length * e;
   }
 }
 
+double PlanarArm::potential(const ConstVecRef& q) const {
+  double U = 0.0, phi = 0.0;
+  for (int j = 0; j < dof(); ++j) {
+    phi += q[j];
+    U += moment_sin_[j] * std::sin(phi) + moment_cos_[j] * std::cos(phi);
+  }
+  return U;
+}
+
+void PlanarArm::gravityFrom(const Kinematics& k, VecRef g) const {
+  double tail = 0.0;  // Σ_{j≥i} g0 (A_j cos φ_j − C_j sin φ_j), accumulated from the tip
+  for (int i = k.n - 1; i >= 0; --i) {
+    tail += moment_sin_[i] * k.cos_phi[i] - moment_cos_[i] * k.sin_phi[i];
+    g[i] = tail;
+  }
+}
+
+void PlanarArm::gravity(const ConstVecRef& q, VecRef g) const {
+  Kinematics k;
+  kinematics(q, k);
+  gravityFrom(k, g);
+}
+
 void PlanarArm::gravityJacobian(const ConstVecRef& q, MatRef G) const {
-  const VecN phi = absoluteAngles(q);
+  double phi = 0.0;
+  double partial[kMaxDof];
+  for (int j = 0; j < dof(); ++j) {
+    phi += q[j];
+    partial[j] = moment_sin_[j] * std::sin(phi) + moment_cos_[j] * std::cos(phi);
+  }
   double tail = 0.0;  // −Σ_{j≥k} g0 (A_j sin φ_j + C_j cos φ_j)
   for (int k = dof() - 1; k >= 0; --k) {
-    tail -= moment_sin_[k] * std::sin(phi[k]) + moment_cos_[k] * std::cos(phi[k]);
+    tail -= partial[k];
     // G_km = tail(max(k, m)): row and column k beyond the diagonal repeat the later diagonals.
     G(k, k) = tail;
     for (int m = k + 1; m < dof(); ++m) G(k, m) = G(m, k) = G(m, m);
   }
 }
 
-void PlanarArm::massMatrix(const ConstVecRef& q, MatRef M) const {
-  const int n = dof();
-  const VecN phi = absoluteAngles(q);
+void PlanarArm::massMatrixFrom(const Kinematics& k, MatRef M) const {
+  const int n = k.n;
   M.setZero();
-  Eigen::Matrix<Eigen::Vector2d, kMaxDof, 1> joint;  // o_i
-  Eigen::Vector2d o = Eigen::Vector2d::Zero();
-  for (int i = 0; i < n; ++i) {
-    joint[i] = o;
-    o += links_[i].length * Eigen::Vector2d(std::cos(phi[i]), std::sin(phi[i]));
-  }
   for (int i = 0; i < n; ++i) {
     const PlanarLink& L = links_[i];
-    const Eigen::Vector2d e(std::cos(phi[i]), std::sin(phi[i]));
-    const Eigen::Vector2d com = joint[i] + L.com_along * e + L.com_across * perp(e);
-    // Link i: translational m J_vᵀJ_v with J_v column k = z × (com − o_k), k ≤ i; rotational
+    const Eigen::Vector2d com = k.joint[i] + k.com_offset[i];
+    // Link i: translational m J_vᵀJ_v with J_v column j = z × (com − o_j), j ≤ i; rotational
     // I 1_{≤i}1_{≤i}ᵀ since the link's angular rate is φ̇_i = q̇_1 + … + q̇_i.
-    for (int k = 0; k <= i; ++k) {
-      const Eigen::Vector2d jk = perp(com - joint[k]);
-      for (int m = 0; m <= k; ++m) {
-        const double value = L.mass * jk.dot(perp(com - joint[m])) + L.inertia;
-        M(k, m) += value;
-      }
-    }
-    // Rotor mass at joint i: a point mass moved by joints k < i.
+    Eigen::Vector2d column[kMaxDof];
+    for (int j = 0; j <= i; ++j) column[j] = perp(com - k.joint[j]);
+    for (int j = 0; j <= i; ++j)
+      for (int m = 0; m <= j; ++m) M(j, m) += L.mass * column[j].dot(column[m]) + L.inertia;
+    // Rotor mass at joint i: a point mass moved by joints j < i.
     if (rotor_mass_[i] != 0.0) {
-      for (int k = 0; k < i; ++k) {
-        const Eigen::Vector2d jk = perp(joint[i] - joint[k]);
-        for (int m = 0; m <= k; ++m) M(k, m) += rotor_mass_[i] * jk.dot(perp(joint[i] - joint[m]));
-      }
+      for (int j = 0; j < i; ++j) column[j] = perp(k.joint[i] - k.joint[j]);
+      for (int j = 0; j < i; ++j)
+        for (int m = 0; m <= j; ++m) M(j, m) += rotor_mass_[i] * column[j].dot(column[m]);
     }
   }
-  for (int k = 0; k < n; ++k)
-    for (int m = k + 1; m < n; ++m) M(k, m) = M(m, k);
+  for (int j = 0; j < n; ++j)
+    for (int m = j + 1; m < n; ++m) M(j, m) = M(m, j);
+}
+
+void PlanarArm::massMatrix(const ConstVecRef& q, MatRef M) const {
+  Kinematics k;
+  kinematics(q, k);
+  massMatrixFrom(k, M);
+}
+
+void PlanarArm::coriolisFrom(const Kinematics& k, const ConstVecRef& qdot, VecRef c) const {
+  // Newton–Euler projection: c = Σ_bodies m Jᵀ (J̇ q̇). For a point p carried by link i the
+  // velocity-product acceleration is −Σ_{j<i} l_j φ̇_j² e(φ_j) − φ̇_i² (p − o_i); the angular
+  // acceleration of a planar link has no velocity-product part, so inertias add nothing here.
+  const int n = k.n;
+  c.setZero();
+  Eigen::Vector2d joint_accel = Eigen::Vector2d::Zero();  // velocity-product acceleration of o_i
+  double phidot = 0.0;
+  for (int i = 0; i < n; ++i) {
+    phidot += qdot[i];
+    const double w2 = phidot * phidot;
+    const Eigen::Vector2d force = links_[i].mass * (joint_accel - w2 * k.com_offset[i]);
+    const Eigen::Vector2d com = k.joint[i] + k.com_offset[i];
+    for (int j = 0; j <= i; ++j) c[j] += perp(com - k.joint[j]).dot(force);
+    if (rotor_mass_[i] != 0.0) {
+      const Eigen::Vector2d f = rotor_mass_[i] * joint_accel;
+      for (int j = 0; j < i; ++j) c[j] += perp(k.joint[i] - k.joint[j]).dot(f);
+    }
+    joint_accel -= links_[i].length * w2 * Eigen::Vector2d(k.cos_phi[i], k.sin_phi[i]);
+  }
 }
 
 void PlanarArm::coriolis(const ConstVecRef& q, const ConstVecRef& qdot, VecRef c) const {
-  // Newton–Euler projection: c = Σ_bodies m Jᵀ (J̇ q̇). For a point p carried by the chain the
-  // velocity-product acceleration is −Σ_{j<i} l_j φ̇_j² e(φ_j) − φ̇_i² (p − o_i); the angular
-  // acceleration of a planar link has no velocity-product part, so inertias add nothing here.
-  const int n = dof();
-  const VecN phi = absoluteAngles(q);
-  const VecN phidot = absoluteAngles(qdot);
-  c.setZero();
-  Eigen::Matrix<Eigen::Vector2d, kMaxDof, 1> joint;
-  Eigen::Matrix<Eigen::Vector2d, kMaxDof, 1> joint_accel;  // velocity-product acceleration of o_i
-  Eigen::Vector2d o = Eigen::Vector2d::Zero();
-  Eigen::Vector2d a = Eigen::Vector2d::Zero();
-  for (int i = 0; i < n; ++i) {
-    joint[i] = o;
-    joint_accel[i] = a;
-    const Eigen::Vector2d e(std::cos(phi[i]), std::sin(phi[i]));
-    o += links_[i].length * e;
-    a -= links_[i].length * phidot[i] * phidot[i] * e;
-  }
-  for (int i = 0; i < n; ++i) {
-    const PlanarLink& L = links_[i];
-    const Eigen::Vector2d e(std::cos(phi[i]), std::sin(phi[i]));
-    const Eigen::Vector2d r = L.com_along * e + L.com_across * perp(e);
-    const Eigen::Vector2d force = L.mass * (joint_accel[i] - phidot[i] * phidot[i] * r);
-    const Eigen::Vector2d com = joint[i] + r;
-    for (int k = 0; k <= i; ++k) c[k] += perp(com - joint[k]).dot(force);
-    if (rotor_mass_[i] != 0.0) {
-      const Eigen::Vector2d f = rotor_mass_[i] * joint_accel[i];
-      for (int k = 0; k < i; ++k) c[k] += perp(joint[i] - joint[k]).dot(f);
-    }
-  }
+  Kinematics k;
+  kinematics(q, k);
+  coriolisFrom(k, qdot, c);
+}
+
+void PlanarArm::massMatrixAndBias(const ConstVecRef& q, const ConstVecRef& qdot, MatRef M,
+                                  VecRef bias) const {
+  Kinematics k;
+  kinematics(q, k);
+  massMatrixFrom(k, M);
+  coriolisFrom(k, qdot, bias);
+  VecN g(k.n);
+  gravityFrom(k, g);
+  bias += g;
 }
 
 }  // namespace ejtune

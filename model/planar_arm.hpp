@@ -32,6 +32,8 @@ class PlanarArm final : public RigidBodyModel {
   void gravityJacobian(const ConstVecRef& q, MatRef G) const override;
   void massMatrix(const ConstVecRef& q, MatRef M) const override;
   void coriolis(const ConstVecRef& q, const ConstVecRef& qdot, VecRef c) const override;
+  void massMatrixAndBias(const ConstVecRef& q, const ConstVecRef& qdot, MatRef M,
+                         VecRef bias) const override;
 
   /// The potential is U = g0 Σ_j (A_j sin φ_j + C_j cos φ_j): these are g0·A_j and g0·C_j.
   /// A_j = m_j a_j + l_j Σ_{i>j} (m_i + m_r,i), C_j = m_j b_j. With them
@@ -42,6 +44,17 @@ class PlanarArm final : public RigidBodyModel {
   const Eigen::VectorXd& gravityCosineMoments() const { return moment_cos_; }
 
   const std::vector<PlanarLink>& links() const { return links_; }
+
+ private:
+  // What every dynamics quantity needs at q: link directions e(φ_i), joint positions o_i and
+  // centre-of-mass offsets r_i = a_i e(φ_i) + b_i e⊥(φ_i). Computed once per call, on the stack.
+  struct Kinematics;
+  void kinematics(const ConstVecRef& q, Kinematics& k) const;
+  void massMatrixFrom(const Kinematics& k, MatRef M) const;
+  void coriolisFrom(const Kinematics& k, const ConstVecRef& qdot, VecRef c) const;
+  void gravityFrom(const Kinematics& k, VecRef g) const;
+
+ public:
   double gravityAcceleration() const { return gravity_; }
 
  private:

@@ -29,6 +29,17 @@ class RigidBodyModel {
   /// Coriolis and centrifugal torque c(q, q̇) = C(q, q̇) q̇ [Nm].
   virtual void coriolis(const ConstVecRef& q, const ConstVecRef& qdot, VecRef c) const = 0;
 
+  /// M(q) and the bias torque c(q, q̇) + g(q) together: the plant's hot path. Models override it
+  /// to share work (trigonometry, kinematics) between the three; the default calls them in turn.
+  virtual void massMatrixAndBias(const ConstVecRef& q, const ConstVecRef& qdot, MatRef M,
+                                 VecRef bias) const {
+    massMatrix(q, M);
+    VecN g(dof());
+    coriolis(q, qdot, bias);
+    gravity(q, g);
+    bias += g;
+  }
+
   /// Entrywise enclosure of ∂g/∂q over the box lower ≤ q ≤ upper: for every q in the box,
   /// |∂g/∂q(q) − center| ≤ radius entrywise. Used by the certified α bound (SPEC §3). Returns
   /// false when the model offers none. The bound must be rigorous (outward rounding aside).
