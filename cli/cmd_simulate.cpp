@@ -46,6 +46,10 @@ int run(const SimulateFlags& f) {
   if (!(options.tolerance > 0)) throw InputError("--tol", 0, "--tol", "must be positive");
   if (!f.rtol.empty()) options.relative_tolerance = parseScalarFlag(f.rtol, "--rtol");
   if (!f.atol.empty()) options.absolute_tolerance = parseScalarFlag(f.atol, "--atol");
+  // Odeint's error control divides by atol + rtol·|x|: a zero atol rejects every step at a state
+  // component that is zero (the resting velocities), a negative one accepts garbage.
+  if (!(options.relative_tolerance > 0)) throw InputError("--rtol", 0, "--rtol", "must be positive");
+  if (!(options.absolute_tolerance > 0)) throw InputError("--atol", 0, "--atol", "must be positive");
   if (!f.run.torque_limit.empty()) {
     options.torque_limit = parseVectorFlag(f.run.torque_limit, n, "--torque-limit");
     if ((options.torque_limit.array() <= 0).any())
@@ -53,6 +57,7 @@ int run(const SimulateFlags& f) {
   }
   const Eigen::VectorXd ki = f.run.ki.empty() ? Eigen::VectorXd(0.5 * set.gains.kp / set.gains.beta)
                                               : parseVectorFlag(f.run.ki, n, "--ki");
+  if ((ki.array() < 0).any()) throw InputError("--ki", 0, "--ki", "K_I must be non-negative");
   const ElasticJointPlant plant(arm, parseDriveModel(f.run.model));
   auto controller = makeController(f.run.controller, set, qd, ki, plant);
   const std::string out = prepareOutDir(f.output);
