@@ -32,8 +32,17 @@ class Reader {
 
   void rejectUnknownKeys(const YAML::Node& node, const std::string& prefix,
                          const std::set<std::string>& allowed) const {
+    // yaml-cpp neither rejects a repeated key nor a non-scalar one: a repeated key would
+    // silently keep the first value, a non-scalar one would throw a conversion error.
+    std::set<std::string> seen;
     for (const auto& entry : node) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar())
+        throw InputError(path_, entry.first.Mark().line + 1,
+                         prefix.empty() ? "" : prefix.substr(0, prefix.size() - 1),  // "joints"
+                         "keys must be plain names, not a list or a mapping");
+      const std::string key = entry.first.Scalar();
+      if (!seen.insert(key).second)
+        throw InputError(path_, entry.first.Mark().line + 1, prefix + key, "duplicate key");
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -219,6 +228,8 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
 }
 
 Arm loadArmFile(const std::string& path) {
+  // An ifstream opens a directory without complaint and reads nothing from it.
+  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory, not an arm file");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open the arm file");
   std::stringstream buffer;
