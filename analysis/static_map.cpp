@@ -334,7 +334,11 @@ std::string StaticSequence::briefReport() const {
 std::string StaticSequence::fullReport() const {
   std::ostringstream s;
   s.precision(6);
-  s << "Infinite-dwell iteration map (SPEC §4), every iteration at its true rest point\n";
+  s << "Infinite-dwell iteration map (SPEC §4), every iteration at its true rest point, q_d = [";
+  for (int i = 0; i < q_desired.size(); ++i) s << (i ? ", " : "") << q_desired[i];
+  s << "], first Newton start q_0 = [";
+  for (int i = 0; i < q0.size(); ++i) s << (i ? ", " : "") << q0[i];
+  s << "]\n";
   s << "  ρ_local = " << rho_local << " (exact asymptotic error ratio at q_d; local, not a proof of global"
     << " convergence); J eigenvalues:";
   for (int i = 0; i < jacobian_eigenvalues.size(); ++i) s << " " << jacobian_eigenvalues[i];
