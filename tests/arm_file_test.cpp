@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "model/arm_file.hpp"
 #include "model/input_error.hpp"
 
@@ -206,7 +208,7 @@ TEST(ArmFile, FilesThatCannotBeRead) {
 
 // The relative `urdf:` path is resolved beside the arm file, not the working directory.
 TEST(ArmFile, UrdfPathIsRelativeToTheArmFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "ejtune_arm_file_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("ejtune_arm_file_test." + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "robot.urdf") << "<robot name='r'/>\n";
   try {
