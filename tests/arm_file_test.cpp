@@ -135,7 +135,9 @@ TEST(ArmFile, EveryBadInputRuleNamesFileLineAndField) {
       const std::string message = e.what();
       EXPECT_NE(message.find(kPath), std::string::npos) << message;
       EXPECT_NE(message.find(c.field), std::string::npos) << message;
-      if (c.line > 0) EXPECT_NE(message.find(":" + std::to_string(c.line) + ":"), std::string::npos) << message;
+      if (c.line > 0) {
+        EXPECT_NE(message.find(":" + std::to_string(c.line) + ":"), std::string::npos) << message;
+      }
     } catch (const std::exception& e) {
       ADD_FAILURE() << c.what << ": not an InputError: " << e.what();
     }
@@ -181,8 +183,11 @@ TEST(ArmFile, NotYamlOrNotAMapping) {
       ADD_FAILURE() << "accepted: " << text;
     } catch (const InputError& e) {
       EXPECT_EQ(e.where(), kPath);
-      if (line > 0) EXPECT_EQ(e.line(), line) << e.what();
-      else EXPECT_GE(e.line(), 1) << e.what();
+      if (line > 0) {
+        EXPECT_EQ(e.line(), line) << e.what();
+      } else {
+        EXPECT_GE(e.line(), 1) << e.what();
+      }
     } catch (const std::exception& e) {
       ADD_FAILURE() << "not an InputError: " << e.what();
     }

@@ -83,8 +83,11 @@ TEST(SimulatorUpdates, ConvergenceTimeIsAsDefined) {
     ASSERT_TRUE(settled.has_value());
     const bool long_enough = duration - *settled >= std::max(2.0 * 3.0, 2.0);
     EXPECT_EQ(r.converged, long_enough) << "duration " << duration << ", settled at " << *settled;
-    if (long_enough) EXPECT_DOUBLE_EQ(*r.convergence_time, *settled);
-    else EXPECT_FALSE(r.convergence_time.has_value());
+    if (long_enough) {
+      EXPECT_DOUBLE_EQ(*r.convergence_time, *settled);
+    } else {
+      EXPECT_FALSE(r.convergence_time.has_value());
+    }
   }
 }
 
@@ -107,13 +110,19 @@ TEST(SimulatorUpdates, VelocityAndEitherTriggersFireAsDefined) {
       const double dwell = rec.time - start;
       EXPECT_GE(dwell, options.trigger.min_dwell - 1e-12);
       // Samples of this iteration before its end: the trigger must not have been due yet.
-      for (; k < ts.time.size() && ts.time[k] < rec.time; ++k)
-        if (ts.time[k] > start && ts.time[k] - start >= options.trigger.min_dwell)
+      for (; k < ts.time.size() && ts.time[k] < rec.time; ++k) {
+        if (ts.time[k] > start && ts.time[k] - start >= options.trigger.min_dwell) {
           EXPECT_GE(motorSpeed(ts.state[k]), options.trigger.threshold) << "missed a firing at t = " << ts.time[k];
+        }
+      }
       ASSERT_LT(k, ts.time.size());
       const bool by_timer = kind == UpdateTrigger::Kind::either && std::abs(dwell - options.trigger.period) < 1e-9;
-      if (!by_timer) EXPECT_LT(motorSpeed(ts.state[k]), options.trigger.threshold) << "update at " << rec.time;
-      if (kind == UpdateTrigger::Kind::either) EXPECT_LE(dwell, options.trigger.period + 1e-9);
+      if (!by_timer) {
+        EXPECT_LT(motorSpeed(ts.state[k]), options.trigger.threshold) << "update at " << rec.time;
+      }
+      if (kind == UpdateTrigger::Kind::either) {
+        EXPECT_LE(dwell, options.trigger.period + 1e-9);
+      }
       start = rec.time;
     }
   }
