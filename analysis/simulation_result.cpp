@@ -37,6 +37,7 @@ nlohmann::json SimulationResult::toJson() const {
     j["divergence_time"] = divergence_time ? nlohmann::json(*divergence_time) : nlohmann::json();
     j["divergence_reason"] = divergence_reason;
   }
+  if (!stop_reason.empty()) j["stopped"] = stop_reason;
   j["peak_torque"] = toJsonArray(peak_torque);
   j["peak_demanded_torque"] = toJsonArray(peak_demanded_torque);
   j["torque_limited"] = torque_limited;
@@ -51,6 +52,8 @@ std::string SimulationResult::briefReport() const {
   if (diverged)
     s << "diverged at t = " << (divergence_time ? *divergence_time : final_time) << " s ("
       << divergence_reason << ")";
+  else if (!stop_reason.empty())
+    s << "stopped at t = " << final_time << " s (" << stop_reason << ")";
   else if (converged)
     s << "converged at t = " << *convergence_time << " s";
   else

@@ -40,6 +40,7 @@ struct SimulationResult {
   bool diverged = false;
   std::optional<double> divergence_time;
   std::string divergence_reason;
+  std::string stop_reason;                  ///< set when the run ended before the horizon without diverging
   Eigen::VectorXd peak_torque;              ///< max |u_j| applied over the run
   Eigen::VectorXd peak_demanded_torque;     ///< max |u_j| before any torque limit
   bool torque_limited = false;              ///< the limit clipped u at some point

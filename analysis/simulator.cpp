@@ -86,6 +86,7 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
   result.controller = controller.name();
 
   State x(4 * n + nz, 0.0);
+  State last_good;  // the state before the current step
   Eigen::Map<Eigen::VectorXd>(x.data(), 4 * n) = x0;
   std::vector<double> demanded(n), applied(n);
 
@@ -120,14 +121,20 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
   const double time_eps = 1e-12 * std::max(1.0, options.duration);
 
   while (t < options.duration - time_eps && !result.diverged) {
-    if (options.cancel && options.cancel->load()) break;
+    if (options.cancel && options.cancel->load()) {
+      result.stop_reason = "interrupted";
+      break;
+    }
     if (result.steps >= options.max_steps) {
-      observer.fail(t, "integration budget exhausted");
+      // Not a blow-up: the run is cut short and reported as such (neither converged nor diverged).
+      result.stop_reason = "integration budget of " + std::to_string(options.max_steps) + " steps exhausted";
       break;
     }
     const double target = std::min(options.duration, next_timer);
     double step = std::min({dt, target - t, options.max_step});
     const bool clipped = step < dt;
+    last_good = x;
+    const double t_last_good = t;
     if (stepper.try_step(system, x, t, step) == odeint::fail) {
       ++result.rejected_steps;
       dt = step;
@@ -139,7 +146,12 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
     dt = clipped ? std::max(dt, step) : step;
     if (std::abs(t - target) <= time_eps) t = target;
     control(t, x.data());
-    if (!observer.observe(t, x, demanded.data(), applied.data())) break;
+    if (!observer.observe(t, x, demanded.data(), applied.data())) {
+      // Odeint accepts a step whose error estimate is NaN; report the last finite state.
+      x = last_good;
+      t = t_last_good;
+      break;
+    }
 
     if (!learns || t >= options.duration - time_eps) continue;
     double motor_speed = 0.0;

@@ -115,6 +115,9 @@ GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
   if (!(set.trigger.threshold > 0)) throw InputError("--threshold", 0, "--threshold", "must be positive");
   if (!(set.trigger.min_dwell >= 0)) throw InputError("--min-dwell", 0, "--min-dwell", "must be non-negative");
   if (!(set.ramp >= 0)) throw InputError("--ramp", 0, "--ramp", "must be non-negative");
+  if (set.ramp > set.trigger.period && set.trigger.kind != UpdateTrigger::Kind::velocity)
+    std::cerr << "ejtune: warning: the ramp (" << set.ramp << " s) is longer than the period ("
+              << set.trigger.period << " s): an update then cuts the ramp short and u jumps there\n";
   return set;
 }
 
