@@ -1,5 +1,13 @@
 // α = sup over the joint domain of ‖∂g/∂q‖₂ (SPEC §3), as a certified bracket [lower, upper].
 // The domain is the torus (no limits) or the arm's joint-limit box.
+//
+// Methods (each in its own file):
+//   sampling      alpha_sampling.cpp      uniform or Sobol samples: a lower bound
+//   optimization  alpha_optimization.cpp  NLopt DIRECT-L + L-BFGS polish: a better lower bound
+//   certified     alpha_certified.cpp     branch and bound on boxes with a proven bound per box,
+//                                         from the planar structure (alpha_planar.cpp) or from the
+//                                         model's entrywise enclosure of ∂g/∂q
+//   all           the three in turn, each starting from what the previous one found.
 #pragma once
 
 #include <atomic>
@@ -15,13 +23,23 @@ namespace ejtune {
 
 struct AlphaOptions {
   enum class Method { sampling, optimization, certified, all };
+  /// sampling: low-discrepancy Sobol points (Cranley–Patterson shifted by the seed) or uniform
+  /// pseudo-random points (std::mt19937_64, the seed report's method).
+  enum class Sampler { sobol, uniform };
+  /// certified: the per-box bound. `automatic` takes the planar structure for planar arms and
+  /// the model's enclosure otherwise; the other two force one (tests compare them).
+  enum class BoxBound { automatic, planar_structure, enclosure };
+
   Method method = Method::all;
   long samples = 20000;       ///< sampling: number of configurations
   std::uint64_t seed = 1;     ///< sampling and multi-start: reproducible
+  Sampler sampler = Sampler::sobol;
   double relative_gap = 1e-9; ///< certified: stop when upper − lower ≤ relative_gap · lower
   long max_boxes = 2'000'000; ///< certified: branch-and-bound budget
   double max_seconds = 60.0;  ///< overall time budget
-  bool progress = false;      ///< progress lines on stderr
+  bool progress = false;      ///< progress lines on stderr (from 1 s into a run, then every second)
+  BoxBound box_bound = BoxBound::automatic;
+  int polish_starts = 8;      ///< optimization: local polishes from the best samples
 };
 
 struct AlphaResult {
@@ -33,10 +51,14 @@ struct AlphaResult {
   double seconds = 0.0;
   bool certified = false;      ///< upper is a proven bound
   std::string stop_reason;     ///< why the certified search stopped ("gap reached", "budget")
+  std::string domain;          ///< "torus" or "limits"
   nlohmann::json details;      ///< per-method numbers
 
   double best() const { return lower; }
-  /// SPEC §8: {"lower", "upper", "argmax", "method", "evaluations", "seconds", ...}.
+  /// upper − lower (+inf when not certified).
+  double width() const { return upper - lower; }
+  /// SPEC §8: {"lower", "upper", "argmax", "method", "evaluations", "seconds", ...}; an
+  /// uncertified upper (+inf) is written as null.
   nlohmann::json toJson() const;
   std::string briefReport() const;
   std::string fullReport() const;
@@ -47,5 +69,7 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options);
 
 /// ‖∂g/∂q(q)‖₂, the largest |eigenvalue| of the symmetric Hessian of U.
 double gravityJacobianNorm(const RigidBodyModel& model, const Eigen::VectorXd& q);
+
+const char* toString(AlphaOptions::Method method);
 
 }  // namespace ejtune

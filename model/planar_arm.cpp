@@ -1,6 +1,9 @@
 #include "model/planar_arm.hpp"
 
+#include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <numbers>
 
 namespace ejtune {
 
@@ -59,6 +62,71 @@ void PlanarArm::gravityJacobian(const ConstVecRef& q, MatRef G) const {
     G(k, k) = tail;
     for (int m = k + 1; m < dof(); ++m) G(k, m) = G(m, k) = G(m, m);
   }
+}
+
+// Rounding. Everything is computed in round-to-nearest and then widened by a bound on the
+// accumulated error, so that the ranges hold for the exact functions:
+//  - φ_j's interval ends are sums of j+1 doubles: |error| ≤ γ_{j+1} Σ|terms| (Higham, recursive
+//    summation), and 4(j+1)·DBL_EPSILON·Σ|terms| exceeds γ_{j+1} (DBL_EPSILON = 2u).
+//  - s at an interval end is gA·sin + gC·cos with sin, cos within 1 ulp (glibc), two products
+//    and a sum: |error| ≤ 4u(|gA| + |gC|) + O(u²) < 4·DBL_EPSILON·(|gA| + |gC|).
+//  - Whether a crest (φ = π/2 − δ + 2kπ) lies in [a, b] is decided on rounded numbers. A wrong
+//    "inside" gives ±R, which only loosens; a wrong "outside" means the crest is within ~1e-12 of
+//    an end, where s differs from ±R by ≤ R·(1e-12)²/2, far below the margin above.
+void PlanarArm::gravityTermBounds(const ConstVecRef& lower, const ConstVecRef& upper,
+                                  VecRef s_lower, VecRef s_upper) const {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  // Is some point c + 2kπ inside [a, b]?
+  const auto containsCrest = [&](double a, double b, double c) {
+    return c + two_pi * std::ceil((a - c) / two_pi) <= b;
+  };
+  double phi_lower = 0.0, phi_upper = 0.0, magnitude = 0.0;
+  for (int j = 0; j < dof(); ++j) {
+    phi_lower += lower[j];
+    phi_upper += upper[j];
+    magnitude += std::max(std::abs(lower[j]), std::abs(upper[j]));
+    const double widen = 4.0 * (j + 1) * DBL_EPSILON * magnitude;
+    const double a = phi_lower - widen, b = phi_upper + widen;
+    const double gA = moment_sin_[j], gC = moment_cos_[j];
+    // s = R sin(φ + δ): crest (+R) at φ = π/2 − δ, trough (−R) at φ = −π/2 − δ.
+    const double R = std::hypot(gA, gC), delta = std::atan2(gC, gA);
+    double lo, hi;
+    if (b - a >= two_pi) {
+      lo = -R, hi = R;
+    } else {
+      const double sa = gA * std::sin(a) + gC * std::cos(a);
+      const double sb = gA * std::sin(b) + gC * std::cos(b);
+      lo = std::min(sa, sb), hi = std::max(sa, sb);
+      if (containsCrest(a, b, 0.5 * std::numbers::pi - delta)) hi = R;
+      if (containsCrest(a, b, -0.5 * std::numbers::pi - delta)) lo = -R;
+    }
+    // hypot is within 1 ulp of R, so R itself is covered by the same margin.
+    const double margin = 4.0 * DBL_EPSILON * (std::abs(gA) + std::abs(gC));
+    s_lower[j] = lo - margin;
+    s_upper[j] = hi + margin;
+  }
+}
+
+bool PlanarArm::gravityJacobianEnclosure(const ConstVecRef& lower, const ConstVecRef& upper,
+                                         MatRef center, MatRef radius) const {
+  const int n = dof();
+  VecN s_lower(n), s_upper(n);
+  gravityTermBounds(lower, upper, s_lower, s_upper);
+  // ∂g/∂q_km = −Σ_{j≥max(k,m)} s_j ∈ [−Σ s_upper_j, −Σ s_lower_j]. The tail sums, the midpoint and
+  // the half width each round; 4(n+2)·DBL_EPSILON·Σ|s ends| covers all of it (Higham, as above).
+  double tail_lower = 0.0, tail_upper = 0.0, tail_magnitude = 0.0;
+  for (int k = n - 1; k >= 0; --k) {
+    tail_lower -= s_upper[k];
+    tail_upper -= s_lower[k];
+    tail_magnitude += std::abs(s_lower[k]) + std::abs(s_upper[k]);
+    center(k, k) = 0.5 * (tail_lower + tail_upper);
+    radius(k, k) = 0.5 * (tail_upper - tail_lower) + 4.0 * (n + 2) * DBL_EPSILON * tail_magnitude;
+    for (int m = k + 1; m < n; ++m) {
+      center(k, m) = center(m, k) = center(m, m);
+      radius(k, m) = radius(m, k) = radius(m, m);
+    }
+  }
+  return true;
 }
 
 void PlanarArm::massMatrix(const ConstVecRef& q, MatRef M) const {

@@ -41,6 +41,17 @@ class PlanarArm final : public RigidBodyModel {
   const Eigen::VectorXd& gravitySineMoments() const { return moment_sin_; }
   const Eigen::VectorXd& gravityCosineMoments() const { return moment_cos_; }
 
+  /// Outward-rounded range of s_j = g0 (A_j sin φ_j + C_j cos φ_j) over the box
+  /// lower ≤ q ≤ upper (φ_j ranges over the interval sum [Σ_{i≤j} lower_i, Σ_{i≤j} upper_i]).
+  /// Since ∂g/∂q = −Σ_j s_j P_j (P_j: ones in rows and columns 1..j), this is the planar α bound's
+  /// and the enclosure's only input.
+  void gravityTermBounds(const ConstVecRef& lower, const ConstVecRef& upper, VecRef s_lower,
+                         VecRef s_upper) const;
+
+  /// Entrywise enclosure of ∂g/∂q over the box, from gravityTermBounds by interval sums.
+  bool gravityJacobianEnclosure(const ConstVecRef& lower, const ConstVecRef& upper, MatRef center,
+                                MatRef radius) const override;
+
   const std::vector<PlanarLink>& links() const { return links_; }
   double gravityAcceleration() const { return gravity_; }
 
