@@ -1,0 +1,11 @@
+# A 2R arm with centres of mass off the link axes (tests/alpha_test.cpp, bench/alpha_bench.cpp).
+name: 2r-offaxis
+kind: planar
+gravity: 9.81
+links:
+  - {length: 0.8, mass: 6.0, com: [0.3, 0.12]}
+  - {length: 0.6, mass: 3.0, com: [0.35, -0.2]}
+joints:
+  stiffness: [3000, 2000]
+  rotor_inertia: [0.5, 0.5]
+  rotor_mass: [0.0, 1.5]
