@@ -81,7 +81,7 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
 
   if (sampling) {
     const SamplingOutcome s = sampleAlpha(objective, domain, options.samples, options.seed, options.sampler,
-                                          std::max(options.polish_starts, 1));
+                                          std::max(options.polish_starts, 1), options.max_seconds, options.progress);
     best = s.best;
     starts = s.leaders;
     if (static_cast<int>(starts.size()) > options.polish_starts) starts.resize(std::max(options.polish_starts, 0));

@@ -145,7 +145,8 @@ CertifiedOutcome certifyAlpha(const AlphaObjective& objective, const AlphaDomain
   long iteration = 0;
   for (;;) {
     out.upper = std::max({open.empty() ? 0.0 : open.topBound(), settled, out.best.value});
-    if (out.upper - out.best.value <= budget.relative_gap * out.best.value) {
+    // (α = 0, e.g. one link with its centre of mass on the joint: nothing to close.)
+    if (out.upper - out.best.value <= budget.relative_gap * out.best.value || out.upper <= 1e-300) {
       out.stop_reason = "gap reached";
       break;
     }

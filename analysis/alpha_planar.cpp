@@ -39,8 +39,10 @@ class PlanarBoxBound final : public BoxBound {
     const double trough_side = certifiedStructureBound(-s_lower);
     chooseCandidate(lower, upper, crest_side >= trough_side ? 1.0 : -1.0, candidate);
     const double interval_bound = std::max({crest_side, trough_side, 0.0});
-    if (n_ > kMaxTaylorDof || (upper - lower).sum() > 2.0 * kTaylorReach) return interval_bound;
-    return std::min(interval_bound, taylorBound(lower, upper, interval_bound));
+    if (n_ > kMaxTaylorDof) return interval_bound;
+    const VecN& curvature = crest_side >= trough_side ? VecN(-s_lower) : VecN(s_upper);
+    if (remainderWeight(lower, upper, curvature) > kTaylorReach * interval_bound) return interval_bound;
+    return std::min(interval_bound, taylorBound(lower, upper, s_lower, s_upper, interval_bound));
   }
 
   int splitDimension(const ConstVecRef& lower, const ConstVecRef& upper) const override {
@@ -85,20 +87,36 @@ class PlanarBoxBound final : public BoxBound {
   // The interval bound above is first order: the q-box's φ_j are coupled (a parallelepiped), the
   // s-box treats them as free, and the slack grows with the box width w. For small boxes a
   // second-order bound is tighter. Around the box centre c (φ_c = its absolute angles),
-  //     s_j(φ) = s_j(φ_c) + s'_j(φ_c) Δφ_j + r_j,   |r_j| ≤ R_j h_j² / 2   (|s''_j| ≤ R_j),
-  // Δφ_j = Σ_{l≤j} Δq_l, h_j = Σ_{l≤j} w_l/2 ≥ |Δφ_j|. With ρ_j = R_j h_j²/2 and S monotone,
-  //     λ_max(S(s(q))) ≤ λ_max(S(s_lin(Δq) + ρ)),   λ_max(−S(s(q))) ≤ λ_max(S(ρ − s_lin(Δq))),
+  //     s_j(φ) = s_j(φ_c) + s'_j(φ_c) Δφ_j + r_j,   r_j = −s_j(ξ) Δφ_j² / 2   (s''_j = −s_j),
+  // ξ between φ_c and φ, so s_j(ξ) ∈ [s̲_j, s̄_j] (the box's own term bounds), Δφ_j = Σ_{l≤j} Δq_l,
+  // |Δφ_j| ≤ h_j = Σ_{l≤j} w_l/2. Hence r_j ≤ ρ⁺_j = max(0, −s̲_j) h_j²/2 and
+  // −r_j ≤ ρ⁻_j = max(0, s̄_j) h_j²/2: near a crest of s_j (s̲_j > 0) the crest side has no
+  // remainder at all, as s_j is concave there. With S monotone,
+  //     λ_max(S(s(q))) ≤ λ_max(S(s_lin(Δq) + ρ⁺)),   λ_max(−S(s(q))) ≤ λ_max(S(ρ⁻ − s_lin(Δq))),
   // and both right sides are convex in Δq (λ_max of an affine matrix function), so their maxima
   // over the box are at its 2^N corners. The slack is O(w²). Each corner costs one O(N) pivot
   // test against the largest bound so far, and an eigenvalue only when it is not below.
-  static constexpr int kMaxTaylorDof = 10;     // 2^N corners
-  static constexpr double kTaylorReach = 0.5;  // h_N beyond which ρ (≥ R h²/2) makes it useless
+  static constexpr int kMaxTaylorDof = 10;  // 2^N corners
+  // The corner bound is tried when its remainder (on the side that wins the interval bound) can
+  // raise it by at most this fraction of the interval bound: ‖S(ρ)‖₂ ≤ Σ_j ρ_j (j + 1). (A box may
+  // stay wide in a joint that moves little, a light distal link: the test weighs the widths.)
+  static constexpr double kTaylorReach = 0.1;
 
-  double taylorBound(const ConstVecRef& lower, const ConstVecRef& upper, double give_up) const {
+  double remainderWeight(const ConstVecRef& lower, const ConstVecRef& upper, const VecN& curvature) const {
+    double h = 0.0, weight = 0.0;
+    for (int j = 0; j < n_; ++j) {
+      h += 0.5 * (upper[j] - lower[j]);
+      weight += 0.5 * std::max(0.0, curvature[j]) * h * h * (j + 1);
+    }
+    return weight;
+  }
+
+  double taylorBound(const ConstVecRef& lower, const ConstVecRef& upper, const VecN& s_lower,
+                     const VecN& s_upper, double give_up) const {
     const Eigen::VectorXd& gA = arm_.gravitySineMoments();
     const Eigen::VectorXd& gC = arm_.gravityCosineMoments();
     const VecN center = 0.5 * (lower + upper);
-    VecN value(n_), slope(n_), remainder(n_), below(n_), above(n_);
+    VecN value(n_), slope(n_), remainder_plus(n_), remainder_minus(n_), below(n_), above(n_);
     double phi = 0.0, h = 0.0, magnitude = 0.0;
     for (int j = 0; j < n_; ++j) {
       below[j] = lower[j] - center[j];
@@ -113,7 +131,8 @@ class PlanarBoxBound final : public BoxBound {
       // below this margin, which is ~1e-13 relative.
       const double margin = 16.0 * (j + 2) * DBL_EPSILON *
                             (amplitude_[j] + std::abs(gA[j]) + std::abs(gC[j])) * (1.0 + h) * (1.0 + magnitude + h);
-      remainder[j] = 0.5 * amplitude_[j] * h * h + margin;
+      remainder_plus[j] = 0.5 * std::max(0.0, -s_lower[j]) * h * h + margin;
+      remainder_minus[j] = 0.5 * std::max(0.0, s_upper[j]) * h * h + margin;
           }
     // Corners in turn; t is a proven bound for the corners seen (largest estimate + nudges).
     double t = -std::numeric_limits<double>::infinity(), proven = t;
@@ -132,8 +151,8 @@ class PlanarBoxBound final : public BoxBound {
       for (int j = 0; j < n_; ++j) {
         delta_phi += (corner >> j) & 1u ? above[j] : below[j];
         const double linear = value[j] + slope[j] * delta_phi;
-        s_plus[j] = linear + remainder[j];
-        s_minus[j] = remainder[j] - linear;
+        s_plus[j] = linear + remainder_plus[j];
+        s_minus[j] = remainder_minus[j] - linear;
       }
       admit(s_plus);
       admit(s_minus);

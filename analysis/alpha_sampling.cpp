@@ -4,6 +4,7 @@
 #include <boost/random/sobol.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace ejtune {
@@ -32,8 +33,11 @@ void offer(std::vector<AlphaPoint>& leaders, int keep, double value, const Eigen
 }  // namespace
 
 SamplingOutcome sampleAlpha(const AlphaObjective& objective, const AlphaDomain& domain, long samples,
-                            std::uint64_t seed, AlphaOptions::Sampler sampler, int keep) {
+                            std::uint64_t seed, AlphaOptions::Sampler sampler, int keep,
+                            double max_seconds, bool progress) {
   const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  double next_report = 1.0;
   const int n = domain.dof();
   keep = std::max(keep, 1);
   SamplingOutcome out;
@@ -43,7 +47,17 @@ SamplingOutcome sampleAlpha(const AlphaObjective& objective, const AlphaDomain& 
   boost::random::sobol sobol(n);
   const Eigen::VectorXd width = domain.upper - domain.lower;
   Eigen::VectorXd u(n), q(n);
-  for (long k = 0; k < samples; ++k) {
+  long k = 0;
+  for (; k < samples; ++k) {
+    if ((k & 4095) == 4095) {
+      const double t = elapsed();
+      if (t >= max_seconds) break;
+      if (progress && t >= next_report) {
+        std::fprintf(stderr, "alpha: sampling: %.0f s, %ld of %ld samples, best %.10g\n", t, k, samples,
+                     out.leaders.front().value);
+        next_report = t + 1.0;
+      }
+    }
     for (int i = 0; i < n; ++i) {
       if (sampler == AlphaOptions::Sampler::sobol) {
         const double x = unitInterval(sobol()) + shift[i];
@@ -55,7 +69,7 @@ SamplingOutcome sampleAlpha(const AlphaObjective& objective, const AlphaDomain& 
     q = domain.lower + u.cwiseProduct(width);
     offer(out.leaders, keep, objective.value(q), q);
   }
-  out.samples = samples;
+  out.samples = k;
   if (!out.leaders.empty()) out.best = out.leaders.front();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

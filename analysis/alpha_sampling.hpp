@@ -24,8 +24,10 @@ struct SamplingOutcome {
 /// f at `samples` points: Sobol points shifted modulo 1 by a seed-drawn vector (Cranley–Patterson
 /// rotation, keeps the low discrepancy and makes the seed matter), or uniform points from
 /// std::mt19937_64 (whose output the C++ standard fixes) mapped by the top 53 bits, so the same
-/// seed gives the same points everywhere. Keeps the `keep` best.
+/// seed gives the same points everywhere. Keeps the `keep` best. Stops early (fewer samples,
+/// reported in `samples`) at max_seconds; progress lines on stderr from 1 s on when asked.
 SamplingOutcome sampleAlpha(const AlphaObjective& objective, const AlphaDomain& domain, long samples,
-                            std::uint64_t seed, AlphaOptions::Sampler sampler, int keep);
+                            std::uint64_t seed, AlphaOptions::Sampler sampler, int keep,
+                            double max_seconds = 1e300, bool progress = false);
 
 }  // namespace ejtune
