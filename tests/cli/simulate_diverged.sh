@@ -24,7 +24,8 @@ r = json.load(open(sys.argv[1]))
 label = sys.argv[2]
 ok = r["diverged"] is True and r["converged"] is False and r["convergence_time"] is None
 t = r.get("divergence_time")
-ok = ok and isinstance(t, float) and 0 <= t <= r["final"]["time"] + 1e-9
+# final is the last finite state, at or just before the blow-up.
+ok = ok and isinstance(t, float) and 0 <= r["final"]["time"] <= t + 1e-9
 print("%s: diverged=%s at t=%s (%s)" % (label, r["diverged"], t, r.get("divergence_reason")))
 sys.exit(0 if ok else 1)
 EOF
