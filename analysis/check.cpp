@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "analysis/simulation_result.hpp"  // toJsonArray
+#include "model/input_error.hpp"
 
 namespace ejtune {
 
@@ -17,7 +18,22 @@ void resolveAlpha(const Arm& arm, const CheckOptions& options, CheckResult& r) {
     r.alpha_lower = r.alpha_upper = r.alpha = *options.alpha;
     r.alpha_certified = false;
   } else {
-    throw std::invalid_argument("α is not given and its computation (analysis/alpha.hpp) is not available yet");
+    const AlphaResult computed = computeAlpha(arm, options.alpha_options);
+    r.alpha_source = "computed";
+    r.alpha_lower = computed.lower;
+    r.alpha_upper = computed.upper;
+    r.alpha_certified = computed.certified && std::isfinite(computed.upper);
+    // The conditions need sup‖∂g/∂q‖₂ from above: the certified upper end is the safe side. Without
+    // one, the lower end is all there is, and the conditions then prove nothing (see runCheck).
+    r.alpha = r.alpha_certified ? computed.upper : computed.lower;
+    r.alpha_details = computed.toJson();
+  }
+  // α so small that λ_min(K)/α overflows: no gravity (to working precision), nothing to check.
+  if (!std::isfinite(arm.drives.stiffness.minCoeff() / r.alpha)) {
+    if (r.alpha_source == "computed")
+      throw InputError(arm.source_file, 0, "gravity",
+                       "α = " + std::to_string(r.alpha) + ": no gravity torque to learn, nothing to check");
+    throw InputError("--alpha", 0, "--alpha", "too small: λ_min(K)/α overflows");
   }
   if (!(r.alpha > 0.0) || !std::isfinite(r.alpha))
     throw std::invalid_argument("α must be positive and finite, got " + std::to_string(r.alpha));
@@ -32,6 +48,12 @@ CheckResult runCheck(const Arm& arm, const IterativeGains& gains, const CheckOpt
   r.gains = gains;
   resolveAlpha(arm, options, r);
   r.conditions = checkConditions(arm.drives.stiffness, gains, r.alpha, options.conditions);
+  if (r.alpha_source == "computed" && !r.alpha_certified && r.conditions.guarantee) {
+    // Conditions met with a lower bound on α only: no proof, so no contraction factor either.
+    r.conditions.guarantee = false;
+    r.conditions.rho_bound = 1.0;
+    r.conditions.iterations_bound.reset();
+  }
   if (options.global_gain) r.global_gain = estimateGlobalGain(arm, gains, r.alpha, options.global);
   if (options.q_desired) {
     const Eigen::VectorXd q0 = options.q0 ? *options.q0 : *options.q_desired;

@@ -50,7 +50,8 @@ struct CheckResult {
   std::string fullReport() const;
 };
 
-/// Runs the check. Throws std::invalid_argument for a non-positive or non-finite α.
+/// Runs the check. Throws InputError when α is so small that λ_min(K)/α overflows (no gravity) and
+/// std::invalid_argument for a given α that is not positive and finite.
 CheckResult runCheck(const Arm& arm, const IterativeGains& gains, const CheckOptions& options);
 
 }  // namespace ejtune

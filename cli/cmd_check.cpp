@@ -84,7 +84,7 @@ const Registrar registrar({20, [](CLI::App& app) -> std::function<int()> {
   addGainFlags(sub, flags->gains, false);
   sub->add_option("--qd", flags->qd, "desired link position q_d: adds the static sequence and ρ_local [rad]");
   sub->add_option("--q0", flags->q0, "Newton start of the first iteration (default q_d) [rad]");
-  sub->add_option("--alpha", flags->alpha, "α, taken as an upper bound on ‖∂g/∂q‖₂ (default: computed)");
+  sub->add_option("--alpha", flags->alpha, "α, taken as an upper bound on ‖∂g/∂q‖₂ (default: computed, certified bracket; the conditions use its upper end)");
   sub->add_option("--tol", flags->tol, "static sequence stops at ‖q_d − q_i‖∞ ≤ tol (default 1e-3) [rad]");
   sub->add_option("--iterations", flags->iterations, "longest static sequence (default 100)");
   sub->add_option("--reduction", flags->reduction,
