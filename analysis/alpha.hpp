@@ -3,7 +3,8 @@
 //
 // Methods (each in its own file):
 //   sampling      alpha_sampling.cpp      uniform or Sobol samples: a lower bound
-//   optimization  alpha_optimization.cpp  NLopt DIRECT-L + L-BFGS polish: a better lower bound
+//   optimization  alpha_optimization.cpp  NLopt DIRECT-L, then L-BFGS and BOBYQA polishes from the
+//                                         best samples: a better lower bound and its argmax
 //   certified     alpha_certified.cpp     branch and bound on boxes with a proven bound per box,
 //                                         from the planar structure (alpha_planar.cpp) or from the
 //                                         model's entrywise enclosure of ∂g/∂q

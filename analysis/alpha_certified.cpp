@@ -123,6 +123,7 @@ CertifiedOutcome certifyAlpha(const AlphaObjective& objective, const AlphaDomain
 
   // A point better than the lower bound by more than the gap sits on a hill not climbed yet.
   const auto consider = [&](const VecN& q) {
+    if (!objective.mayExceed(q, out.best.value)) return;
     const double value = objective.value(q);
     if (value <= out.best.value) return;
     const bool polish = value > out.best.value * (1.0 + budget.relative_gap) && out.polishes < kMaxPolishes;

@@ -79,6 +79,26 @@ double AlphaObjective::value(const ConstVecRef& q) const {
   return std::max(std::abs(solver.eigenvalues()[0]), std::abs(solver.eigenvalues()[n - 1]));
 }
 
+bool AlphaObjective::mayExceed(const ConstVecRef& q, double t) const {
+  if (!planar_) {
+    const bool above = value(q) > t;
+    if (above) --evaluations_;  // the caller evaluates it again
+    return above;
+  }
+  const int n = dof();
+  const Eigen::VectorXd& gA = planar_->gravitySineMoments();
+  const Eigen::VectorXd& gC = planar_->gravityCosineMoments();
+  VecN s(n);
+  double phi = 0.0;
+  for (int j = 0; j < n; ++j) {
+    phi += q[j];
+    s[j] = gA[j] * std::sin(phi) + gC[j] * std::cos(phi);
+  }
+  const bool below = structureBelow(s, t) && structureBelow(-s, t);
+  if (below) ++evaluations_;
+  return !below;
+}
+
 double AlphaObjective::valueAndGradient(const ConstVecRef& q, VecRef gradient) const {
   ++evaluations_;
   const int n = dof();

@@ -34,6 +34,12 @@ class AlphaObjective {
   /// f(q) = ‖H(q)‖₂.
   double value(const ConstVecRef& q) const;
 
+  /// Whether f(q) may exceed t; false means f(q) < t (up to rounding). Planar arms answer with
+  /// two O(N) pivot tests (alpha_structure.hpp) instead of computing f: most samples of a search
+  /// fall below the values kept, and need no eigenvalue. Counts as an evaluation when it answers
+  /// false (when true, the caller evaluates f, which counts).
+  bool mayExceed(const ConstVecRef& q, double t) const;
+
   /// f(q) and ∂f/∂q = sign(λ) vᵀ(∂H/∂q_l)v, λ the eigenvalue of largest modulus and v its unit
   /// eigenvector (valid where that eigenvalue is simple). Planar arms in closed form:
   /// vᵀ(∂H/∂q_l)v = −Σ_{j≥l} s'_j (u_jᵀv)², s'_j = g0(A_j cos φ_j − C_j sin φ_j), u_j the

@@ -11,6 +11,10 @@
 // the bound over the whole torus is attained: α = λ_max(S(R)), at φ_j = π/2 − atan2(C_j, A_j)
 // (the arm "straight up" when the centres of mass are on the link axes), and the first box of
 // the branch and bound already closes the bracket.
+// With joint limits the φ_j of a q-box are coupled, and this interval bound is first order in
+// the box width; small boxes also get a second-order bound from a Taylor model of s at the
+// box's corners (alpha_planar.cpp), so branch and bound closes to 1e-9 in thousands of boxes.
+// Every λ_max is bounded through the tridiagonal pencil of alpha_structure.hpp, in O(N).
 #pragma once
 
 #include <memory>

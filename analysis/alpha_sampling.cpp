@@ -67,6 +67,7 @@ SamplingOutcome sampleAlpha(const AlphaObjective& objective, const AlphaDomain& 
       }
     }
     q = domain.lower + u.cwiseProduct(width);
+    if (static_cast<int>(out.leaders.size()) == keep && !objective.mayExceed(q, out.leaders.back().value)) continue;
     offer(out.leaders, keep, objective.value(q), q);
   }
   out.samples = k;

@@ -106,6 +106,26 @@ TEST(AlphaObjective, ValueMatchesDenseNormAndGradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(AlphaObjective, MayExceedNeverHidesALargerValue) {
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> unit(0.5, 1.5);
+  for (int n = 1; n <= 6; ++n) {
+    const Arm arm = test::randomArm(n, rng, false);
+    const AlphaObjective f(*arm.rigid);
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::VectorXd q = Eigen::VectorXd::Random(n) * 3.0;
+      const double reference = test::handNorm(arm, q);
+      const double t = reference * (trial % 2 ? unit(rng) : 1.0 + 1e-9 * (trial % 4 == 1 ? 1 : -1));
+      if (!f.mayExceed(q, t)) {
+        EXPECT_LT(reference, t * (1 + 1e-12)) << "n = " << n;
+      }
+      if (t < reference * (1 - 1e-9)) {
+        EXPECT_TRUE(f.mayExceed(q, t));
+      }
+    }
+  }
+}
+
 TEST(PlanarEnclosure, ContainsTheHessianOnRandomBoxes) {
   std::mt19937 rng(23);
   for (int n = 1; n <= 6; ++n) {
