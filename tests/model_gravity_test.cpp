@@ -11,6 +11,7 @@
 #include <random>
 
 #include "model/arm.hpp"
+#include "tests/test_arms.hpp"
 #include "model/arm_file.hpp"
 
 namespace ejtune {
@@ -20,20 +21,9 @@ constexpr double kPi = std::numbers::pi;
 
 // The arms under test: uniform (the seed), off-axis centres of mass with explicit inertias and
 // rotor masses, a single link, and the 4R example arm of arms/.
-Arm seedArm() {
-  return makePlanarArm("seed", {{1.0, 10.0, 0.5, 0.0, 10.0 / 12}, {1.0, 7.5, 0.5, 0.0, 7.5 / 12},
-                                {1.0, 5.0, 0.5, 0.0, 5.0 / 12}},
-                       9.81, Eigen::Vector3d(14210, 29800, 13500), Eigen::Vector3d::Ones());
-}
+Arm seedArm() { return test_arms::seed(); }
 
-Arm offAxisArm() {
-  Arm arm = makePlanarArm("offaxis", {{0.8, 6.0, 0.35, 0.04, 0.3}, {0.6, 4.0, 0.25, -0.07, 0.2},
-                                      {0.5, 2.5, 0.3, 0.06, 0.05}},
-                          9.81, Eigen::Vector3d(3000, 2500, 1800), Eigen::Vector3d(0.8, 0.6, 0.4));
-  arm.drives.rotor_mass = Eigen::Vector3d(3.0, 2.0, 1.5);
-  rebuildPlanarModel(arm);
-  return arm;
-}
+Arm offAxisArm() { return test_arms::offAxis(); }
 
 Arm exampleArm() { return loadArmFile(EJTUNE_SOURCE_DIR "/arms/planar-4r-offaxis.yaml"); }
 

@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "model/arm.hpp"
+#include "tests/test_arms.hpp"
 #include "model/elastic_plant.hpp"
 
 namespace ejtune {
@@ -24,23 +25,11 @@ namespace {
 namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
 
-Arm seedArm() {
-  return makePlanarArm("seed", {{1.0, 10.0, 0.5, 0.0, 10.0 / 12}, {1.0, 7.5, 0.5, 0.0, 7.5 / 12},
-                                {1.0, 5.0, 0.5, 0.0, 5.0 / 12}},
-                       9.81, Eigen::Vector3d(14210, 29800, 13500), Eigen::Vector3d::Ones());
-}
+Arm seedArm() { return test_arms::seed(); }
 
 // Off-axis centres of mass, rotor masses and small reductions, so that the complete model's
 // rotor coupling S = B/n is a large effect rather than a 1 % one.
-Arm offAxisArm() {
-  Arm arm = makePlanarArm("offaxis", {{0.8, 6.0, 0.35, 0.04, 0.3}, {0.6, 4.0, 0.25, -0.07, 0.2},
-                                      {0.5, 2.5, 0.3, 0.06, 0.05}},
-                          9.81, Eigen::Vector3d(3000, 2500, 1800), Eigen::Vector3d(0.8, 0.6, 0.4));
-  arm.drives.rotor_mass = Eigen::Vector3d(3.0, 2.0, 1.5);
-  arm.drives.reduction = Eigen::Vector3d(3.0, 4.0, 6.0);
-  rebuildPlanarModel(arm);
-  return arm;
-}
+Arm offAxisArm() { return test_arms::offAxis(Eigen::Vector3d(3.0, 4.0, 6.0)); }
 
 struct Split {
   Eigen::VectorXd q, theta, qdot, thetadot;

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "model/arm.hpp"
+#include "tests/test_arms.hpp"
 #include "model/elastic_plant.hpp"
 
 namespace ejtune {
@@ -22,14 +23,7 @@ namespace {
 namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
 
-Arm offAxisArm() {
-  Arm arm = makePlanarArm("offaxis", {{0.8, 6.0, 0.35, 0.04, 0.3}, {0.6, 4.0, 0.25, -0.07, 0.2},
-                                      {0.5, 2.5, 0.3, 0.06, 0.05}},
-                          9.81, Eigen::Vector3d(3000, 2500, 1800), Eigen::Vector3d(0.8, 0.6, 0.4));
-  arm.drives.rotor_mass = Eigen::Vector3d(3.0, 2.0, 1.5);
-  rebuildPlanarModel(arm);
-  return arm;
-}
+Arm offAxisArm() { return test_arms::offAxis(); }
 
 const Eigen::Vector3d kStart(0.4, -0.6, 0.9);
 
