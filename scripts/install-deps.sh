@@ -10,7 +10,7 @@ packages=(
   libnlopt-dev libnlopt-cxx-dev coinor-libipopt-dev
   libcgal-dev libgmp-dev libmpfr-dev
   liburdfdom-dev liburdfdom-headers-dev
-  gnuplot-nox
+  gnuplot-nox chromium
   python3 python3-numpy python3-scipy python3-yaml hyperfine
 )
 
