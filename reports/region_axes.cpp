@@ -1,0 +1,86 @@
+#include "reports/region_axes.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "model/expression.hpp"
+#include "model/input_error.hpp"
+
+namespace ejtune {
+namespace {
+
+struct AxisInfo {
+  RegionAxisName name;
+  const char* key;
+  const char* label;
+};
+
+const AxisInfo kAxes[] = {
+    {RegionAxisName::stiffness_scale, "stiffness_scale", "stiffness scale s (K = s K_0)"},
+    {RegionAxisName::kp_scale, "kp_scale", "K_P scale k (K_P = k K_{P,0})"},
+    {RegionAxisName::kd_scale, "kd_scale", "K_D scale (K_D = c K_{D,0})"},
+    {RegionAxisName::beta, "beta", "β"},
+    {RegionAxisName::gamma, "gamma", "γ"},
+    {RegionAxisName::period, "period", "timer period T [s]"},
+};
+
+const AxisInfo& info(RegionAxisName name) {
+  for (const auto& a : kAxes)
+    if (a.name == name) return a;
+  return kAxes[0];
+}
+
+void apply(RegionSetting& s, RegionAxisName name, double v) {
+  switch (name) {
+    case RegionAxisName::stiffness_scale: s.stiffness *= v; break;
+    case RegionAxisName::kp_scale: s.set.gains.kp *= v; break;
+    case RegionAxisName::kd_scale: s.set.gains.kd *= v; break;
+    case RegionAxisName::beta: s.set.gains.beta = v; break;
+    case RegionAxisName::gamma: s.set.gamma = v; break;
+    case RegionAxisName::period: s.set.trigger.period = v; break;
+  }
+}
+
+}  // namespace
+
+std::string RegionAxis::key() const { return info(name).key; }
+std::string RegionAxis::label() const { return info(name).label; }
+
+RegionAxis parseRegionAxis(const std::string& text, const std::string& flag) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  for (size_t k = 0; k <= text.size(); ++k)
+    if (k == text.size() || text[k] == ':') parts.push_back(text.substr(start, k - start)), start = k + 1;
+  if (parts.size() != 3)
+    throw InputError(flag, 0, flag, "must be NAME:LO:HI (e.g. stiffness_scale:0.2:4), not '" + text + "'");
+  RegionAxis axis;
+  bool known = false;
+  std::string names;
+  for (const auto& a : kAxes) {
+    names += std::string(names.empty() ? "" : ", ") + a.key;
+    if (parts[0] == a.key) axis.name = a.name, known = true;
+  }
+  if (!known) throw InputError(flag, 0, flag, "unknown axis '" + parts[0] + "' (one of " + names + ")");
+  try {
+    axis.lo = evaluateExpression(parts[1]);
+    axis.hi = evaluateExpression(parts[2]);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(flag, 0, flag, e.what());
+  }
+  if (!std::isfinite(axis.lo) || !std::isfinite(axis.hi) || !(axis.lo < axis.hi))
+    throw InputError(flag, 0, flag, "needs finite LO < HI, got '" + text + "'");
+  if (!(axis.lo > 0.0)) throw InputError(flag, 0, flag, std::string(info(axis.name).key) + " must be positive over the range");
+  return axis;
+}
+
+RegionSetting applyAxes(const RegionBase& base, const RegionAxis& x, double xv, const RegionAxis& y, double yv) {
+  RegionSetting s;
+  s.stiffness = base.arm.drives.stiffness;
+  s.set = base.set;
+  apply(s, x.name, xv);
+  apply(s, y.name, yv);
+  return s;
+}
+
+}  // namespace ejtune

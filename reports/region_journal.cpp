@@ -1,0 +1,82 @@
+#include "reports/region_journal.hpp"
+
+#include <filesystem>
+
+#include "model/input_error.hpp"
+
+namespace ejtune {
+namespace {
+
+// The first key (depth-first, dotted) whose values differ, or "" when equal.
+std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b, const std::string& prefix = "") {
+  if (a.is_object() && b.is_object()) {
+    for (const auto& [key, value] : a.items()) {
+      if (!b.contains(key)) return prefix + key;
+      const std::string d = firstDifference(value, b[key], prefix + key + ".");
+      if (!d.empty()) return d;
+    }
+    for (const auto& [key, value] : b.items())
+      if (!a.contains(key)) return prefix + key;
+    return "";
+  }
+  if (a == b) return "";
+  return prefix.empty() ? "(settings)" : prefix.substr(0, prefix.size() - 1);
+}
+
+}  // namespace
+
+RegionJournal::RegionJournal(const std::string& dir, const nlohmann::json& settings, bool resume)
+    : path_(dir + "/" + kRegionJournal) {
+  const bool fresh = !resume || !std::filesystem::exists(path_) || std::filesystem::file_size(path_) == 0;
+  out_.open(path_, fresh ? std::ios::trunc : std::ios::app);
+  if (!out_) throw InputError(path_, 0, "--out", "cannot write the journal");
+  if (fresh) out_ << nlohmann::json{{"ejtune_region_journal", 1}, {"settings", settings}}.dump() << "\n" << std::flush;
+}
+
+void RegionJournal::append(const RegionSample& sample) {
+  const std::string line = sample.toJson().dump();
+  std::lock_guard<std::mutex> guard(lock_);
+  out_ << line << "\n" << std::flush;
+}
+
+std::vector<RegionSample> loadRegionJournal(const std::string& dir, const nlohmann::json& settings) {
+  const std::string path = dir + "/" + kRegionJournal;
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "--resume", "no region journal here (it is written by `region --out DIR`)");
+  std::string line;
+  int number = 0;
+  std::vector<RegionSample> samples;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  for (size_t k = 0; k < lines.size(); ++k) {
+    ++number;
+    const bool last = k + 1 == lines.size();
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(lines[k]);
+    } catch (const nlohmann::json::exception&) {
+      if (last && number > 1) break;  // cut short by the interruption
+      throw InputError(path, number, "", "not a JSON line");
+    }
+    if (number == 1) {
+      if (!j.contains("ejtune_region_journal") || !j.contains("settings"))
+        throw InputError(path, 1, "settings", "not an ejtune region journal");
+      const std::string diff = firstDifference(j["settings"], settings);
+      if (!diff.empty())
+        throw InputError(path, 1, diff,
+                         "this run was made with other settings (" + j["settings"].dump() +
+                             "); resume with the same command line");
+      continue;
+    }
+    try {
+      samples.push_back(RegionSample::fromJson(j));
+    } catch (const std::exception& e) {
+      if (last) break;
+      throw InputError(path, number, "", std::string("malformed point: ") + e.what());
+    }
+  }
+  if (number == 0) throw InputError(path, 0, "--resume", "the journal is empty");
+  return samples;
+}
+
+}  // namespace ejtune

@@ -1,0 +1,70 @@
+// Adaptive sampling of a plane on a lattice (SPEC §6). The full grid of R × R points is the
+// resolution asked for; instead of evaluating all of it, start on a coarse sub-lattice, build the
+// Delaunay triangulation of what has been evaluated, and add the lattice point nearest the middle
+// of every Delaunay edge whose two ends disagree (on any verdict) and which is longer than one
+// lattice step. Repeat until no such edge is left: then every edge the boundary crosses joins
+// lattice neighbours, i.e. the boundary is resolved as finely as the full grid, at the cost of
+// the points near the boundary only.
+#pragma once
+
+#include <atomic>
+#include <compare>
+#include <functional>
+#include <map>
+#include <optional>
+#include <vector>
+
+namespace ejtune {
+
+struct LatticeIndex {
+  int i = 0, j = 0;  ///< 0 ≤ i, j < R
+  auto operator<=>(const LatticeIndex&) const = default;
+};
+
+/// One number per verdict at a point; > 0 means "inside" (holds, contracts, converges).
+using Margins = std::vector<double>;
+
+struct SamplerOptions {
+  int resolution = 40;  ///< R: the full grid is R × R
+  int coarse = 9;       ///< C: the first round evaluates a C × C sub-lattice (2 ≤ C ≤ R)
+  int threads = 2;      ///< points evaluated in parallel
+  const std::atomic<bool>* cancel = nullptr;  ///< stop between points (Ctrl-C)
+};
+
+struct SamplerProgress {
+  int finished = 0;        ///< points evaluated so far in this call (not counting known ones)
+  int round = 0;           ///< refinement round (0: the coarse lattice)
+  int round_size = 0;      ///< points this round evaluates
+  int round_finished = 0;  ///< of them, finished
+};
+
+struct SamplerResult {
+  std::map<LatticeIndex, Margins> samples;  ///< every point with its margins (known ones included)
+  int evaluated = 0;   ///< points evaluated by this call
+  int reused = 0;      ///< known points the sampler asked for (resume)
+  int rounds = 0;      ///< refinement rounds after the coarse one
+  bool interrupted = false;
+};
+
+/// Evaluates a point: thread-safe; returns nullopt when it was cancelled (nothing to keep).
+using PointEvaluator = std::function<std::optional<Margins>(LatticeIndex)>;
+
+/// The C × C coarse sub-lattice of an R × R grid (corners included, as evenly spread as the
+/// lattice allows).
+std::vector<LatticeIndex> coarseLattice(int resolution, int coarse);
+
+/// The points the next round adds: lattice midpoints of Delaunay edges whose ends disagree and
+/// whose lattice extent max(|Δi|, |Δj|) exceeds 1, not yet sampled. Sorted, no duplicates.
+std::vector<LatticeIndex> refinementPoints(const std::map<LatticeIndex, Margins>& samples);
+
+/// Delaunay edges whose ends disagree and whose lattice extent exceeds 1, for which no new point
+/// can be placed (their midpoint is sampled already): after sampling, the unresolved remainder.
+int unresolvedEdges(const std::map<LatticeIndex, Margins>& samples);
+
+/// Runs the adaptive sampling. `known` points (from an interrupted run) are reused, not
+/// re-evaluated; progress is called after each finished point (from a worker thread, serialized).
+SamplerResult sampleAdaptively(const SamplerOptions& options, const PointEvaluator& evaluate,
+                               const std::map<LatticeIndex, Margins>& known = {},
+                               const std::function<void(const SamplerProgress&)>& progress = {});
+
+}  // namespace ejtune

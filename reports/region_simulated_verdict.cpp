@@ -1,0 +1,71 @@
+// The simulated verdict of region_verdicts.hpp: one full closed-loop run per point.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "analysis/iterative_controller.hpp"
+#include "reports/region_verdicts.hpp"
+
+namespace ejtune {
+
+nlohmann::json SimulatedVerdict::toJson() const {
+  return {{"converged", converged},
+          {"diverged", diverged},
+          {"convergence_time", convergence_time ? nlohmann::json(*convergence_time) : nlohmann::json()},
+          {"iterations", iterations},
+          {"updates", updates},
+          {"final_error", final_error},
+          {"tail_error", tail_error},
+          {"margin", margin},
+          {"seconds", seconds}};
+}
+
+double simulatedMargin(const SimulationResult& run, const Eigen::VectorXd& q_desired, double tolerance,
+                       double settle_window, double* tail_error) {
+  const TimeSeries& s = run.series;
+  const int n = s.dof;
+  double tail = 0.0;
+  const double from = run.final_time - settle_window;
+  for (size_t k = 0; k < s.time.size(); ++k)
+    if (s.time[k] >= from) tail = std::max(tail, (s.state[k].head(n) - q_desired).cwiseAbs().maxCoeff());
+  if (tail_error) *tail_error = tail;
+  if (run.diverged || !std::isfinite(tail)) return -kMarginLimit;
+  // The simulator's verdict decides the sign; the tail error only sizes the margin. The two
+  // agree except when the last within-tolerance stretch starts a step after the window opens.
+  double margin = tail > 0.0 ? std::log10(tolerance / tail) : kMarginLimit;
+  margin = std::clamp(margin, -kMarginLimit, kMarginLimit);
+  constexpr double kSmallest = 1e-3;
+  if (run.converged) return std::max(margin, kSmallest);
+  return std::min(margin, -kSmallest);
+}
+
+std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const RegionSetting& setting,
+                                                 const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  const Arm arm = base.arm.withStiffness(setting.stiffness);
+  const ElasticJointPlant plant(arm, base.model);
+  IterativeController controller(setting.set.gains, base.q_desired, setting.set.ramp);
+  SimulationOptions options = base.simulation;
+  options.trigger = setting.set.trigger;
+  options.record_series = true;  // for the tail error
+  options.cancel = cancel;
+  const SimulationResult run = simulate(plant, controller, plant.restingState(base.q_initial), base.q_desired, options);
+  if (cancel && cancel->load() && !run.diverged && run.final_time < options.duration) return std::nullopt;
+
+  SimulatedVerdict v;
+  v.converged = run.converged;
+  v.diverged = run.diverged;
+  v.convergence_time = run.convergence_time;
+  v.updates = static_cast<int>(run.updates.size());
+  v.iterations = v.updates;
+  if (run.convergence_time)
+    v.iterations = static_cast<int>(std::count_if(run.updates.begin(), run.updates.end(), [&](const UpdateRecord& u) {
+      return u.time <= *run.convergence_time;
+    }));
+  v.final_error = run.final_error;
+  v.margin = simulatedMargin(run, base.q_desired, options.tolerance, settleWindow(options.trigger, true), &v.tail_error);
+  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return v;
+}
+
+}  // namespace ejtune
