@@ -139,27 +139,30 @@ Figure sampleMap(const RegionResult& r) {
   f.name = "samples";
   f.width = 900;
   f.height = 760;
-  std::ostringstream cheap, in, out;
-  cheap << "# " << r.x.key() << " " << r.y.key() << "   points with the cheap verdicts only\n";
-  in << "# " << r.x.key() << " " << r.y.key() << "   simulated, converged\n";
-  out << "# " << r.x.key() << " " << r.y.key() << "   simulated, not converged\n";
-  int n_cheap = 0, n_in = 0, n_out = 0;
-  for (const auto& s : r.samples) {
-    const std::string line = number(s.x) + " " + number(s.y) + "\n";
-    if (!s.simulated) cheap << line, ++n_cheap;
-    else if (s.simulated->converged) in << line, ++n_in;
-    else out << line, ++n_out;
-  }
-  f.data = {{"samples.dat", cheap.str() + "\n\n" + in.str() + "\n\n" + out.str()}};
-  std::string plots;
-  auto add = [&](int count, int index, const std::string& style, const std::string& title) {
-    if (count == 0) return;
-    plots += std::string(plots.empty() ? "plot " : ", ") + "'samples.dat' index " + std::to_string(index) +
-             " using 1:2 with points " + style + " title '" + title + " (" + std::to_string(count) + ")'";
+  // One file per kind of sample (an empty gnuplot data block would shift the indices).
+  struct Kind {
+    const char* file;
+    const char* what;
+    const char* style;
+    std::ostringstream text;
+    int count = 0;
   };
-  add(n_cheap, 0, "pt 7 ps 0.3 lc rgb '#888888'", "conditions only");
-  add(n_in, 1, "pt 7 ps 0.6 lc rgb '#009E73'", "simulated: converged");
-  add(n_out, 2, "pt 6 ps 0.6 lc rgb '#D55E00'", "simulated: not converged");
+  Kind kinds[3] = {{"samples-conditions.dat", "conditions only", "pt 7 ps 0.3 lc rgb '#888888'", {}, 0},
+                   {"samples-converged.dat", "simulated: converged", "pt 7 ps 0.6 lc rgb '#009E73'", {}, 0},
+                   {"samples-not-converged.dat", "simulated: not converged", "pt 6 ps 0.6 lc rgb '#D55E00'", {}, 0}};
+  for (auto& k : kinds) k.text << "# " << r.x.key() << " " << r.y.key() << "   " << k.what << "\n";
+  for (const auto& s : r.samples) {
+    Kind& k = kinds[!s.simulated ? 0 : (s.simulated->converged ? 1 : 2)];
+    k.text << number(s.x) << " " << number(s.y) << "\n";
+    ++k.count;
+  }
+  std::string plots;
+  for (auto& k : kinds) {
+    if (k.count == 0) continue;
+    f.data.emplace_back(k.file, k.text.str());
+    plots += std::string(plots.empty() ? "plot " : ", ") + "'" + k.file + "' using 1:2 with points " + k.style +
+             " title '" + k.what + " (" + std::to_string(k.count) + ")'";
+  }
   if (plots.empty()) plots = "plot NaN notitle";
   f.body = "set title " + gnuplotQuote("Adaptive samples (" + std::to_string(r.simulations) + " simulations for a " +
                                        std::to_string(r.resolution) + "×" + std::to_string(r.resolution) + " grid of " +

@@ -40,6 +40,7 @@ struct RegionOptions {
   int resolution = 40;  ///< R: boundaries resolved as finely as an R × R grid
   int coarse = 9;       ///< first-round sub-lattice, C × C
   int threads = 2;
+  bool split_boundary_triangles = true;  ///< see SamplerOptions
   /// The cheap verdicts, or empty to leave one out. Must be thread-safe.
   std::function<TheoryVerdict(const RegionSetting&)> theory;
   std::function<StaticVerdict(const RegionSetting&)> static_map;

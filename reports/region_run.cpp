@@ -171,6 +171,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
   sampler.coarse = options.coarse;
   sampler.threads = options.threads;
   sampler.cancel = options.cancel;
+  sampler.split_boundary_triangles = options.split_boundary_triangles;
 
   if (want_theory || want_static) {
     std::map<LatticeIndex, Margins> known;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <array>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -18,28 +19,49 @@ bool disagree(const Margins& a, const Margins& b) {
   return false;
 }
 
-// Walks the Delaunay edges whose ends disagree and that span more than one lattice step.
-template <class Visit>
-void forEachCoarseBoundaryEdge(const std::map<LatticeIndex, Margins>& samples, Visit visit) {
+// The lattice point that splits edge (pa, pb): the one nearest its middle, or, when that one is
+// sampled, the unsampled lattice point along it nearest the middle; none once every lattice point
+// along the edge is sampled.
+std::optional<LatticeIndex> splitPoint(LatticeIndex pa, LatticeIndex pb, const std::map<LatticeIndex, Margins>& samples) {
+  const int extent = std::max(std::abs(pa.i - pb.i), std::abs(pa.j - pb.j));
+  auto along = [&](double t) {
+    return LatticeIndex{static_cast<int>(std::lround(pa.i + t * (pb.i - pa.i))),
+                        static_cast<int>(std::lround(pa.j + t * (pb.j - pa.j)))};
+  };
+  const LatticeIndex mid = along(0.5);
+  if (!samples.count(mid)) return mid;
+  std::optional<LatticeIndex> pick;
+  double best = 2.0;
+  for (int k = 1; k < extent; ++k) {
+    const double t = double(k) / extent;
+    const LatticeIndex p = along(t);
+    if (!samples.count(p) && std::abs(t - 0.5) < best) best = std::abs(t - 0.5), pick = p;
+  }
+  return pick;
+}
+
+int extent(LatticeIndex a, LatticeIndex b) { return std::max(std::abs(a.i - b.i), std::abs(a.j - b.j)); }
+
+struct Triangulated {
   std::vector<LatticeIndex> index;
-  std::vector<Point2> points;
   std::vector<const Margins*> margins;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<std::array<int, 2>> edges;
+};
+
+Triangulated triangulate(const std::map<LatticeIndex, Margins>& samples) {
+  Triangulated t;
+  std::vector<Point2> points;
   for (const auto& [p, m] : samples) {
-    index.push_back(p);
+    t.index.push_back(p);
     points.push_back({double(p.i), double(p.j)});
-    margins.push_back(&m);
+    t.margins.push_back(&m);
   }
-  if (points.size() < 3) return;
+  if (points.size() < 3) return t;
   const DelaunayMesh mesh(points);
-  for (const auto& [a, b] : mesh.edges()) {
-    const LatticeIndex pa = index[a], pb = index[b];
-    if (std::max(std::abs(pa.i - pb.i), std::abs(pa.j - pb.j)) <= 1) continue;
-    if (!disagree(*margins[a], *margins[b])) continue;
-    // Nearest lattice point to the middle; strictly between the ends along the longer extent.
-    const LatticeIndex mid{static_cast<int>(std::lround(0.5 * (pa.i + pb.i))),
-                           static_cast<int>(std::lround(0.5 * (pa.j + pb.j)))};
-    visit(mid);
-  }
+  t.triangles = mesh.triangles();
+  t.edges = mesh.edges();
+  return t;
 }
 
 }  // namespace
@@ -55,17 +77,33 @@ std::vector<LatticeIndex> coarseLattice(int resolution, int coarse) {
   return out;
 }
 
-std::vector<LatticeIndex> refinementPoints(const std::map<LatticeIndex, Margins>& samples) {
+std::vector<LatticeIndex> refinementPoints(const std::map<LatticeIndex, Margins>& samples, bool whole_triangles) {
+  const Triangulated t = triangulate(samples);
   std::set<LatticeIndex> out;
-  forEachCoarseBoundaryEdge(samples, [&](LatticeIndex mid) {
-    if (!samples.count(mid)) out.insert(mid);
-  });
+  auto split = [&](int a, int b) {
+    if (extent(t.index[a], t.index[b]) <= 1) return;
+    if (auto p = splitPoint(t.index[a], t.index[b], samples)) out.insert(*p);
+  };
+  if (whole_triangles) {
+    for (const auto& tri : t.triangles) {
+      const Margins &m0 = *t.margins[tri[0]], &m1 = *t.margins[tri[1]], &m2 = *t.margins[tri[2]];
+      if (!disagree(m0, m1) && !disagree(m1, m2) && !disagree(m0, m2)) continue;
+      split(tri[0], tri[1]), split(tri[1], tri[2]), split(tri[2], tri[0]);
+    }
+  } else {
+    for (const auto& [a, b] : t.edges)
+      if (disagree(*t.margins[a], *t.margins[b])) split(a, b);
+  }
   return {out.begin(), out.end()};
 }
 
 int unresolvedEdges(const std::map<LatticeIndex, Margins>& samples) {
+  const Triangulated t = triangulate(samples);
   int count = 0;
-  forEachCoarseBoundaryEdge(samples, [&](LatticeIndex mid) { count += samples.count(mid) ? 1 : 0; });
+  for (const auto& [a, b] : t.edges)
+    if (extent(t.index[a], t.index[b]) > 1 && disagree(*t.margins[a], *t.margins[b]) &&
+        !splitPoint(t.index[a], t.index[b], samples))
+      ++count;
   return count;
 }
 
@@ -114,7 +152,7 @@ SamplerResult sampleAdaptively(const SamplerOptions& options, const PointEvaluat
       result.interrupted = true;
       break;
     }
-    round = refinementPoints(result.samples);
+    round = refinementPoints(result.samples, options.split_boundary_triangles);
     if (!round.empty()) ++result.rounds, ++state.round;
   }
   return result;

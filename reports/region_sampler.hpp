@@ -28,6 +28,10 @@ struct SamplerOptions {
   int resolution = 40;  ///< R: the full grid is R × R
   int coarse = 9;       ///< C: the first round evaluates a C × C sub-lattice (2 ≤ C ≤ R)
   int threads = 2;      ///< points evaluated in parallel
+  /// Split every long edge of a triangle whose vertices disagree, not only the disagreeing edges:
+  /// the refinement then also creeps along the boundary into features thinner than the coarse
+  /// lattice that touch it (a narrow tongue of the region), for some more points.
+  bool split_boundary_triangles = true;
   const std::atomic<bool>* cancel = nullptr;  ///< stop between points (Ctrl-C)
 };
 
@@ -53,12 +57,15 @@ using PointEvaluator = std::function<std::optional<Margins>(LatticeIndex)>;
 /// lattice allows).
 std::vector<LatticeIndex> coarseLattice(int resolution, int coarse);
 
-/// The points the next round adds: lattice midpoints of Delaunay edges whose ends disagree and
-/// whose lattice extent max(|Δi|, |Δj|) exceeds 1, not yet sampled. Sorted, no duplicates.
-std::vector<LatticeIndex> refinementPoints(const std::map<LatticeIndex, Margins>& samples);
+/// The points the next round adds. Each edge to split gets the lattice point nearest its middle,
+/// or when that one is sampled, the unsampled lattice point along it nearest the middle; an edge
+/// is split when its lattice extent max(|Δi|, |Δj|) exceeds 1 and either its ends disagree or
+/// (whole_triangles) it belongs to a Delaunay triangle whose vertices disagree. Sorted, unique.
+std::vector<LatticeIndex> refinementPoints(const std::map<LatticeIndex, Margins>& samples, bool whole_triangles = true);
 
-/// Delaunay edges whose ends disagree and whose lattice extent exceeds 1, for which no new point
-/// can be placed (their midpoint is sampled already): after sampling, the unresolved remainder.
+/// Delaunay edges whose ends disagree and whose lattice extent exceeds 1 although every lattice
+/// point along them is sampled (the triangulation joins past them): after sampling, the boundary
+/// edges longer than a grid step. A diagnostic; the boundary is still located to the lattice there.
 int unresolvedEdges(const std::map<LatticeIndex, Margins>& samples);
 
 /// Runs the adaptive sampling. `known` points (from an interrupted run) are reused, not
