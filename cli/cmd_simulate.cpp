@@ -9,6 +9,7 @@
 #include "analysis/simulator.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "reports/simulation_report.hpp"
 
 namespace ejtune::cli {
 namespace {
@@ -69,7 +70,9 @@ int run(const SimulateFlags& f) {
   if (!out.empty()) {
     result.series.writeCsv(out + "/timeseries.csv", qd);
     std::ofstream(out + "/summary.json") << json.dump(2) << "\n";
-    std::cerr << "simulate: wrote " << out << "/timeseries.csv and summary.json\n";
+    for (const auto& fig : writeSimulationReport(out, result, plant, qd, "ejtune simulate " + f.arm.path))
+      if (!fig.rendered) std::cerr << "simulate: " << fig.name << ": " << fig.error << "\n";
+    std::cerr << "simulate: wrote " << out << "/timeseries.csv, summary.json, figures and report.html\n";
   }
   emit(f.output, json, result.fullReport());
   return kSuccess;
