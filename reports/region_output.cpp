@@ -96,7 +96,7 @@ std::string axesSetup(const RegionResult& r) {
 // did not converge: drawn grey). Nearest, not interpolated: t_c and the iteration count jump
 // with the number of updates, and an interpolated value would be one no run had.
 Figure heatMap(const RegionResult& r, const std::string& name, const std::string& title, const std::string& cblabel,
-               const std::function<double(const SimulatedVerdict&)>& value) {
+               const std::function<double(const SimulatedVerdict&)>& value, const std::string& extra = "") {
   std::vector<Point2> points;
   std::vector<double> values;
   for (const auto& s : r.samples)
@@ -129,7 +129,7 @@ Figure heatMap(const RegionResult& r, const std::string& name, const std::string
   const std::string plots = boundaryPlots(r, name, f.data);
   f.body = "set title " + gnuplotQuote(title) + "\n" + axesSetup(r) + "set cblabel " + gnuplotQuote(cblabel) +
            "\nset palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-           "set object 1 rectangle from graph 0,0 to graph 1,1 behind fc rgb '#d0d0d0' fs solid noborder\n"
+           "set object 1 rectangle from graph 0,0 to graph 1,1 behind fc rgb '#d0d0d0' fs solid noborder\n" + extra +
            "plot '" + name + ".dat' using 1:2:3 with image notitle" + plots + "\n";
   return f;
 }
@@ -169,6 +169,14 @@ Figure sampleMap(const RegionResult& r) {
                                        std::to_string(r.full_grid) + ")") +
            "\n" + axesSetup(r) + plots + boundaryPlots(r, "samples", f.data) + "\n";
   return f;
+}
+
+// An axis label for the page's text (the figures' labels use gnuplot's {} grouping).
+std::string plainLabel(const RegionAxis& a) {
+  std::string out;
+  for (char c : a.label())
+    if (c != '{' && c != '}') out += c;
+  return out;
 }
 
 std::string csvNumber(const std::optional<double>& v) { return v ? number(*v) : ""; }
@@ -215,7 +223,7 @@ std::vector<Figure> regionFigures(const RegionResult& r) {
                 "contracts (magenta, dashed) and where the simulation converges (red).";
     figures.push_back(std::move(t));
     Figure i = heatMap(r, "iterations", "Iterations to converge over the plane", "updates up to t_c",
-                       [](const SimulatedVerdict& v) { return double(v.iterations); });
+                       [](const SimulatedVerdict& v) { return double(v.iterations); }, "set cbtics 1\n");
     i.caption = "Updates (iterations) up to the convergence time, same boundaries.";
     figures.push_back(std::move(i));
   }
@@ -279,16 +287,12 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
   renderFigures(figures, 2);
 
   ReportPage page("ejtune region: " + r.x.key() + " × " + r.y.key());
-  page.paragraph("Where in the plane " + r.x.label() + " ∈ [" + formatNumber(r.x.lo) + ", " + formatNumber(r.x.hi) +
-                 "] × " + r.y.label() + " ∈ [" + formatNumber(r.y.lo) + ", " + formatNumber(r.y.hi) +
+  page.paragraph("Where in the plane " + plainLabel(r.x) + " ∈ [" + formatNumber(r.x.lo) + ", " + formatNumber(r.x.hi) +
+                 "] × " + plainLabel(r.y) + " ∈ [" + formatNumber(r.y.lo) + ", " + formatNumber(r.y.hi) +
                  "] the iterative scheme converges: in theory (the sufficient conditions (a)–(d) hold), for the "
                  "infinite-dwell iteration map (ρ_local < 1 at q_d) and in the full simulation (SPEC §2's "
                  "convergence within the horizon).");
   if (!context.command.empty()) page.code(context.command);
-  if (!context.settings.is_null()) {
-    page.heading("Base point");
-    page.code(context.settings.dump(2));
-  }
   page.heading("Regions");
   auto row = [&](const std::string& name, const VerdictRegion& v, const std::string& meaning) {
     return std::vector<std::string>{name, meaning,
@@ -305,6 +309,8 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
                  " % of where they hold converges. The infinite-dwell map contracts on " +
                  formatNumber(r.staticCoversSimulated(), 3) + " % of what converges; " +
                  formatNumber(r.staticInsideSimulated(), 3) + " % of where it contracts converges.");
+  page.heading("Maps");
+  for (size_t k = 0; k < map_figures; ++k) page.figure(figures[k]);
   page.table({"overlap", "area"}, {{"theory ∩ simulated", formatNumber(r.theory_simulated)},
                                    {"static ∩ simulated", formatNumber(r.static_simulated)},
                                    {"theory ∩ static", formatNumber(r.theory_static)},
@@ -319,8 +325,6 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
                  " resumed from an interrupted run). The conditions and the static map, cheap to evaluate, were "
                  "refined on their own boundaries over " + std::to_string(r.cheap_points) + " points. Wall time " +
                  formatNumber(r.seconds, 3) + " s.");
-  page.heading("Maps");
-  for (size_t k = 0; k < map_figures; ++k) page.figure(figures[k]);
   if (!runs.empty()) page.heading("Time responses at chosen points");
   for (size_t k = 0; k < runs.size(); ++k) {
     const auto& p = runs[k];
@@ -329,6 +333,13 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
                  3);
     page.paragraph(p.iterative.briefReport() + ". PD baseline: final error " + formatNumber(p.pd.final_error, 3) + " rad.");
     for (size_t f = first[k]; f < first[k + 1]; ++f) page.figure(figures[f]);
+  }
+  if (context.settings.is_object()) {
+    page.heading("Settings");
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& [key, value] : context.settings.items())
+      rows.push_back({key, value.is_string() ? value.get<std::string>() : value.dump()});
+    page.table({"setting", "value"}, rows);
   }
   page.heading("Files");
   page.paragraph("region.json (areas, overlaps, polygons, sampling cost), samples.csv (every sample with its verdicts), " +

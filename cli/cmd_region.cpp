@@ -1,0 +1,252 @@
+// ejtune region: convergence regions in a plane of parameters (SPEC §6, §8).
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "cli/common.hpp"
+#include "model/input_error.hpp"
+#include "reports/interrupt.hpp"
+#include "reports/progress_bar.hpp"
+#include "reports/region_journal.hpp"
+#include "reports/region_output.hpp"
+
+namespace ejtune::cli {
+namespace {
+
+struct RegionFlags {
+  ArmFlags arm;
+  GainFlags gains;
+  std::string q0, qd, duration, tol, torque_limit, model = "reduced";
+  std::string x, y, alpha;
+  int resolution = 40, coarse = 9, threads = 0;
+  std::vector<std::string> points;
+  std::string resume;
+  bool no_simulation = false, quiet = false;
+  OutputFlags output;
+};
+
+// The settings a journal is tied to: resuming needs all of them equal.
+nlohmann::json settingsJson(const RegionBase& base, const RegionOptions& o, double alpha) {
+  const GainSet& s = base.set;
+  return {{"arm", base.arm.name},
+          {"arm_file", base.arm.source_file},
+          {"stiffness", toJsonArray(base.arm.drives.stiffness)},
+          {"kp", toJsonArray(s.gains.kp)},
+          {"kd", toJsonArray(s.gains.kd)},
+          {"beta", s.gains.beta},
+          {"gamma", s.gamma ? nlohmann::json(*s.gamma) : nlohmann::json()},
+          {"trigger", toString(s.trigger.kind)},
+          {"period", s.trigger.period},
+          {"threshold", s.trigger.threshold},
+          {"min_dwell", s.trigger.min_dwell},
+          {"ramp", s.ramp},
+          {"q0", toJsonArray(base.q_initial)},
+          {"qd", toJsonArray(base.q_desired)},
+          {"duration", base.simulation.duration},
+          {"tol", base.simulation.tolerance},
+          {"torque_limit", toJsonArray(base.simulation.torque_limit)},
+          {"model", base.model == DriveModel::reduced ? "reduced" : "complete"},
+          {"x", {{"name", o.x.key()}, {"lo", o.x.lo}, {"hi", o.x.hi}}},
+          {"y", {{"name", o.y.key()}, {"lo", o.y.lo}, {"hi", o.y.hi}}},
+          {"resolution", o.resolution},
+          {"coarse", o.coarse},
+          {"alpha", alpha},
+          {"simulated", o.simulated}};
+}
+
+// The command line that reproduces this run (flags as given).
+std::string commandLine(const RegionFlags& f) {
+  std::string s = "ejtune region " + f.arm.path;
+  auto add = [&](const char* flag, const std::string& value) {
+    if (!value.empty()) s += std::string(" ") + flag + "=" + value;
+  };
+  add("--stiffness", f.arm.stiffness);
+  add("--x", f.x), add("--y", f.y);
+  add("--kp", f.gains.kp), add("--kd", f.gains.kd), add("--beta", f.gains.beta), add("--gamma", f.gains.gamma);
+  add("--gains", f.gains.gains_file), add("--trigger", f.gains.trigger), add("--period", f.gains.period);
+  add("--threshold", f.gains.threshold), add("--min-dwell", f.gains.min_dwell), add("--ramp", f.gains.ramp);
+  add("--q0", f.q0), add("--qd", f.qd), add("--duration", f.duration), add("--tol", f.tol);
+  add("--torque-limit", f.torque_limit);
+  if (f.model != "reduced") add("--model", f.model);
+  add("--alpha", f.alpha);
+  s += " --resolution=" + std::to_string(f.resolution) + " --coarse=" + std::to_string(f.coarse);
+  for (const auto& p : f.points) add("--point", p);
+  if (f.no_simulation) s += " --no-simulation";
+  return s;
+}
+
+// Where the base point sits on an axis (scales: 1), or nullopt when it has no value there.
+std::optional<double> baseValue(const RegionBase& base, const RegionAxis& a) {
+  switch (a.name) {
+    case RegionAxisName::stiffness_scale:
+    case RegionAxisName::kp_scale:
+    case RegionAxisName::kd_scale: return 1.0;
+    case RegionAxisName::beta: return base.set.gains.beta;
+    case RegionAxisName::gamma: return base.set.gamma;
+    case RegionAxisName::period: return base.set.trigger.period;
+  }
+  return std::nullopt;
+}
+
+int run(const RegionFlags& f) {
+  // Everything the user gave is checked before anything runs or is written.
+  RegionBase base;
+  base.arm = loadArm(f.arm);
+  const int n = base.arm.dof();
+  base.set = resolveGainSet(f.gains, n);
+  base.q_initial = parseVectorFlag(f.q0, n, "--q0");
+  base.q_desired = parseVectorFlag(f.qd, n, "--qd");
+  if (!f.duration.empty()) base.simulation.duration = parseScalarFlag(f.duration, "--duration");
+  if (!(base.simulation.duration > 0)) throw InputError("--duration", 0, "--duration", "must be positive");
+  if (!f.tol.empty()) base.simulation.tolerance = parseScalarFlag(f.tol, "--tol");
+  if (!(base.simulation.tolerance > 0)) throw InputError("--tol", 0, "--tol", "must be positive");
+  if (!f.torque_limit.empty()) {
+    base.simulation.torque_limit = parseVectorFlag(f.torque_limit, n, "--torque-limit");
+    if ((base.simulation.torque_limit.array() <= 0).any())
+      throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
+  }
+  base.model = parseDriveModel(f.model);
+  const ElasticJointPlant check_model(base.arm, base.model);  // the complete model needs a planar arm
+
+  RegionOptions options;
+  options.x = parseRegionAxis(f.x, "--x");
+  options.y = parseRegionAxis(f.y, "--y");
+  if (options.x.name == options.y.name) throw InputError("--y", 0, "--y", "must differ from --x (" + options.x.key() + ")");
+  if (f.resolution < 3 || f.resolution > 1000) throw InputError("--resolution", 0, "--resolution", "must be in [3, 1000]");
+  if (f.coarse < 2 || f.coarse > f.resolution) throw InputError("--coarse", 0, "--coarse", "must be in [2, --resolution]");
+  if (f.threads < 0) throw InputError("--threads", 0, "--threads", "must be positive");
+  options.resolution = f.resolution;
+  options.coarse = f.coarse;
+  options.threads = f.threads > 0 ? f.threads : std::max(1u, std::thread::hardware_concurrency());
+  options.simulated = !f.no_simulation;
+
+  std::vector<ChosenPoint> points;
+  if (auto bx = baseValue(base, options.x), by = baseValue(base, options.y); bx && by)
+    if (*bx >= options.x.lo && *bx <= options.x.hi && *by >= options.y.lo && *by <= options.y.hi)
+      points.push_back({"base point", *bx, *by});
+  for (const std::string& text : f.points) {
+    if (text.find(',') == std::string::npos) throw InputError("--point", 0, "--point", "needs X,Y, not '" + text + "'");
+    const Eigen::VectorXd p = parseVectorFlag(text, 2, "--point");
+    if (p[0] < options.x.lo || p[0] > options.x.hi || p[1] < options.y.lo || p[1] > options.y.hi)
+      throw InputError("--point", 0, "--point", "(" + text + ") lies outside the plane");
+    points.push_back({"point " + text, p[0], p[1]});
+  }
+
+  // α for the conditions: the user's (taken as an upper bound), else the certified upper end of
+  // the bracket, else the best lower bound (said so).
+  double alpha = 0.0;
+  std::string alpha_source;
+  if (!f.alpha.empty()) {
+    alpha = parseScalarFlag(f.alpha, "--alpha");
+    if (!(alpha > 0) || !std::isfinite(alpha)) throw InputError("--alpha", 0, "--alpha", "must be positive and finite");
+    alpha_source = "given";
+  } else {
+    // TODO(alpha branch): computeAlpha(base.arm, ...) once analysis/alpha.cpp lands on main.
+    throw InputError("--alpha", 0, "--alpha", "α is not given and its computation (analysis/alpha.hpp) is not available yet");
+  }
+  options.theory = [alpha](const RegionSetting& s) { return theoryVerdict(s, alpha); };
+  options.static_map = [&base](const RegionSetting& s) { return staticVerdict(base, s); };
+
+  const nlohmann::json settings = settingsJson(base, options, alpha);
+  const bool resuming = !f.resume.empty();
+  if (resuming) options.resumed = loadRegionJournal(f.resume, settings);
+
+  // Finished points go to the journal in the output directory (or, with no --out, in a
+  // temporary one that is kept only when the run is interrupted).
+  std::string out = f.output.out_dir.empty() ? f.resume : f.output.out_dir;
+  bool temporary = false;
+  if (out.empty()) {
+    std::string pattern = (std::filesystem::temp_directory_path() / "ejtune-region-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a temporary directory");
+    out = pattern;
+    temporary = true;
+  } else {
+    OutputFlags o = f.output;
+    o.out_dir = out;
+    prepareOutDir(o);
+  }
+  if (resuming && out != f.resume && std::filesystem::exists(std::filesystem::path(f.resume) / kRegionJournal)) {
+    // Continuing into another directory: it starts with the resumed points.
+    RegionJournal copy(out, settings, false);
+    for (const auto& s : options.resumed) copy.append(s);
+  }
+  RegionJournal journal(out, settings, resuming);
+  options.on_sample = [&journal](const RegionSample& s) { journal.append(s); };
+  options.cancel = &installInterruptFlag();
+
+  ProgressBar bar("region", !f.quiet);
+  int simulated_done = 0;
+  options.progress = [&](const std::string& stage, const SamplerProgress& p) {
+    if (stage == "simulations") simulated_done = p.finished;
+    const std::string note = stage == "simulations" ? "· " + std::to_string(p.finished) + " simulations (full grid " +
+                                                          std::to_string(options.resolution * options.resolution) + ")"
+                                                    : "";
+    bar.update(stage + " round " + std::to_string(p.round), p.round_finished, p.round_size, note);
+  };
+  if (!f.quiet)
+    std::cerr << "region: α = " << alpha << " (" << alpha_source << "), " << options.threads << " threads"
+              << (resuming ? ", resuming " + std::to_string(options.resumed.size()) + " points" : "") << "\n";
+  RegionResult result = runRegion(base, options);
+  bar.finish();
+
+  if (result.interrupted) {
+    std::cerr << "region: interrupted; " << simulated_done << " new simulations and every finished point are kept in "
+              << journal.path() << "\nregion: continue with the same command and --resume " << out << "\n";
+    return 130;
+  }
+  nlohmann::json json = result.toJson();
+  json["alpha"] = {{"value", alpha}, {"source", alpha_source}};
+  if (!temporary) {
+    RegionReportContext context;
+    context.base = &base;
+    context.alpha = alpha;
+    context.alpha_source = alpha_source;
+    context.points = points;
+    context.settings = settings;
+    context.command = commandLine(f);
+    const auto figures = writeRegionReport(out, result, context);
+    for (const auto& fig : figures)
+      if (!fig.rendered) std::cerr << "region: " << fig.name << ": " << fig.error << "\n";
+    std::ofstream(out + "/region.json") << json.dump(2) << "\n";  // with α
+    json["report"] = out + "/report.html";
+    if (!f.quiet) std::cerr << "region: wrote " << out << "/report.html, report.md, region.json, samples.csv and figures\n";
+  } else {
+    std::error_code ec;
+    std::filesystem::remove_all(out, ec);
+  }
+  emit(f.output, json, result.fullReport());
+  return kSuccess;
+}
+
+const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
+  auto flags = std::make_shared<RegionFlags>();
+  CLI::App* sub = app.add_subcommand("region", "convergence regions over two parameters: theory, static map, simulation");
+  addArmFlags(sub, flags->arm);
+  sub->add_option("--x", flags->x, "x axis NAME:LO:HI, NAME one of stiffness_scale, kp_scale, kd_scale, beta, gamma, period")
+      ->required();
+  sub->add_option("--y", flags->y, "y axis NAME:LO:HI")->required();
+  addGainFlags(sub, flags->gains, true);
+  sub->add_option("--q0", flags->q0, "initial link position, at rest [rad]")->required();
+  sub->add_option("--qd", flags->qd, "desired link position q_d [rad]")->required();
+  sub->add_option("--duration", flags->duration, "simulation horizon [s] (default 12)");
+  sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
+  sub->add_option("--torque-limit", flags->torque_limit, "largest |u_j| the motors give [Nm]");
+  sub->add_option("--model", flags->model, "reduced|complete (default reduced)");
+  sub->add_option("--alpha", flags->alpha, "α for the conditions (an upper bound); default: computed");
+  sub->add_option("--resolution", flags->resolution, "resolve boundaries as finely as an R×R grid (default 40)");
+  sub->add_option("--coarse", flags->coarse, "first sampling round: a C×C lattice (default 9)");
+  sub->add_option("--threads", flags->threads, "points evaluated in parallel (default: the cores)");
+  sub->add_option("--point", flags->points, "X,Y: also show the time response there (repeatable)");
+  sub->add_option("--resume", flags->resume, "continue the interrupted run whose journal is in DIR");
+  sub->add_flag("--no-simulation", flags->no_simulation, "only the theory and static verdicts (fast)");
+  sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
+  addOutputFlags(sub, flags->output);
+  return [flags] { return run(*flags); };
+}});
+
+}  // namespace
+}  // namespace ejtune::cli
