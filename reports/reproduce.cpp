@@ -242,14 +242,6 @@ std::vector<RenderedFigure> writeReproduceReport(const ReproduceResult& result, 
   page.table({"scenario", "the report saw", "converged", "t_c [s]", "updates to t_c / in horizon", "final ‖e‖ [rad]",
               "last-period max |e| [rad]", "link osc. ± [rad]", "θ osc. ± [rad]", "observed error ratio per update", "PD final ‖e‖ [rad]"},
              rows);
-  page.heading("Scenarios");
-  std::vector<std::vector<std::string>> params;
-  for (const auto& o : result.scenarios) {
-    const SeedScenario& s = o.scenario;
-    params.push_back({s.name, vectorText(s.stiffness), vectorText(s.kp), vectorText(s.kd), formatNumber(s.beta, 4),
-                      formatNumber(s.gamma, 3), vectorText(s.q_desired), formatNumber(s.horizon, 3), s.seed_figures});
-  }
-  page.table({"scenario", "K [Nm/rad]", "K_P", "K_D", "β", "γ", "q_d [rad]", "horizon [s]", "seed figures"}, params);
   for (size_t k = 0; k < result.scenarios.size(); ++k) {
     const auto& o = result.scenarios[k];
     page.heading(o.scenario.name + " (seed " + o.scenario.seed_figures + ")");
@@ -261,6 +253,14 @@ std::vector<RenderedFigure> writeReproduceReport(const ReproduceResult& result, 
                    ".json, " + o.scenario.name + "/timeseries.csv.");
     for (size_t f = first_figure[k]; f < first_figure[k + 1]; ++f) page.figure(figures[f], o.scenario.name + "/");
   }
+  page.heading("Scenario parameters");
+  std::vector<std::vector<std::string>> params;
+  for (const auto& o : result.scenarios) {
+    const SeedScenario& s = o.scenario;
+    params.push_back({s.name, vectorText(s.stiffness), vectorText(s.kp), vectorText(s.kd), formatNumber(s.beta, 4),
+                      formatNumber(s.gamma, 3), vectorText(s.q_desired), formatNumber(s.horizon, 3), s.seed_figures});
+  }
+  page.table({"scenario", "K [Nm/rad]", "K_P", "K_D", "β", "γ", "q_d [rad]", "horizon [s]", "seed figures"}, params);
   page.write(dir + "/index.html", dir + "/report.md");
   return figures;
 }

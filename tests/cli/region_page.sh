@@ -61,10 +61,11 @@ shot() {
 shot "$WORK/out/report.html" "$WORK/page.png"
 shot "$WORK/bare.html" "$WORK/bare.png"
 
-# Counts non-white pixels of a PNG with the standard library only (zlib + the PNG filters).
+# Counts the coloured pixels of a PNG (channel spread > 60: plot lines and maps, not black or grey
+# text nor the page's pale table shading), with the standard library only (zlib + PNG filters).
 "$PY" - "$WORK/page.png" "$WORK/bare.png" <<'PYEOF' || fail "the screenshot does not show the figures"
 import struct, sys, zlib
-def nonwhite(path):
+def coloured(path):
     data = open(path, "rb").read()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     pos, idat = 8, b""
@@ -95,14 +96,14 @@ def nonwhite(path):
                 pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
                 line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
         for i in range(0, stride, bpp):
-            if min(line[i], line[i + 1], line[i + 2]) < 235:
+            if max(line[i], line[i + 1], line[i + 2]) - min(line[i], line[i + 1], line[i + 2]) > 60:
                 count += 1
         prev = line
     return count, width * height
-page, total = nonwhite(sys.argv[1])
-bare, _ = nonwhite(sys.argv[2])
-print(f"non-white pixels: page {page} of {total}, without images {bare}")
-assert page > 0.08 * total, "too little drawn"
-assert page > 3 * bare, "the figures add too little"
+page, total = coloured(sys.argv[1])
+bare, _ = coloured(sys.argv[2])
+print(f"coloured pixels: page {page} of {total}, without images {bare}")
+assert page - bare > 10000, "no figure shows"
+assert page > 5 * max(bare, 1), "the figures add too little"
 PYEOF
 echo "region_page: ok"
