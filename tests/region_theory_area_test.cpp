@@ -68,7 +68,9 @@ TEST(RegionTheoryArea, SomeGammaRegionMatchesItsClosedForm) {
   // Every sample's verdict is the closed form's (points on the boundary itself excepted).
   for (const auto& s : r.samples) {
     const bool inside = s.x > s_star && s.y > k_star;
-    if (std::abs(s.x - s_star) > 1e-9 && std::abs(s.y - k_star) > 1e-9) EXPECT_EQ(s.theory->holds, inside) << s.x << " " << s.y;
+    if (std::abs(s.x - s_star) > 1e-9 && std::abs(s.y - k_star) > 1e-9) {
+      EXPECT_EQ(s.theory->holds, inside) << s.x << " " << s.y;
+    }
   }
 }
 
@@ -95,8 +97,11 @@ TEST(RegionTheoryArea, TheConditionsImplyTheStaticMapContracts) {
   const RegionResult r = runRegion(base, o);
   ASSERT_TRUE(r.static_map.evaluated);
   EXPECT_NEAR(r.theory_static, r.theory.area, 1e-3 * r.theory.area);
-  for (const auto& s : r.samples)
-    if (s.theory->holds) EXPECT_TRUE(s.static_map->contracts) << s.x << " " << s.y;
+  for (const auto& s : r.samples) {
+    if (s.theory->holds) {
+      EXPECT_TRUE(s.static_map->contracts) << s.x << " " << s.y;
+    }
+  }
 }
 
 }  // namespace
