@@ -7,6 +7,7 @@
 #include <iostream>
 #include <thread>
 
+#include "analysis/alpha.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
 #include "reports/interrupt.hpp"
@@ -145,8 +146,12 @@ int run(const RegionFlags& f) {
     if (!(alpha > 0) || !std::isfinite(alpha)) throw InputError("--alpha", 0, "--alpha", "must be positive and finite");
     alpha_source = "given";
   } else {
-    // TODO(alpha branch): computeAlpha(base.arm, ...) once analysis/alpha.cpp lands on main.
-    throw InputError("--alpha", 0, "--alpha", "α is not given and its computation (analysis/alpha.hpp) is not available yet");
+    AlphaOptions ao;
+    ao.max_seconds = 30.0;
+    const AlphaResult a = computeAlpha(base.arm, ao);
+    alpha = a.certified && std::isfinite(a.upper) ? a.upper : a.lower;
+    alpha_source = a.certified ? "certified upper bound, " + a.method
+                               : "lower bound, not certified (" + a.stop_reason + "), " + a.method;
   }
   options.theory = [alpha](const RegionSetting& s) { return theoryVerdict(s, alpha); };
   options.static_map = [&base](const RegionSetting& s) { return staticVerdict(base, s); };

@@ -19,7 +19,7 @@ int run(const ReproduceFlags& f) {
   const std::string out = prepareOutDir(f.output);
   ReproduceOptions options;
   options.threads = f.threads;
-  options.record_series = !out.empty();
+  options.record_series = true;  // the last-period measures need the series, figures or not
   options.cancel = &installInterruptFlag();
   std::cerr << "reproduce: running the 5 seed scenarios (iterative and PD) on " << f.threads << " threads\n";
   const ReproduceResult result = reproduceSeedScenarios(options);

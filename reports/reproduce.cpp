@@ -7,7 +7,10 @@
 #include <sstream>
 #include <thread>
 
+#include "analysis/alpha.hpp"
+#include "analysis/conditions.hpp"
 #include "analysis/iterative_controller.hpp"
+#include "analysis/static_map.hpp"
 #include "analysis/pd_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/elastic_plant.hpp"
@@ -152,6 +155,28 @@ ReproduceResult reproduceSeedScenarios(const ReproduceOptions& options) {
   for (int k = 0; k < std::max(1, options.threads); ++k) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   for (auto& o : result.scenarios) o.measured = measureRun(o.iterative, o.pd, options.period, o.scenario.q_desired);
+
+  // What the theory says about each scenario: (a)–(d) with the report's γ, and ρ_local. α does
+  // not depend on K, so one computation serves all five.
+  const Arm arm = seedArm(result.scenarios.front().scenario.stiffness);
+  AlphaOptions alpha_options;
+  alpha_options.max_seconds = 10.0;
+  const AlphaResult alpha = computeAlpha(arm, alpha_options);
+  result.alpha = alpha.certified && std::isfinite(alpha.upper) ? alpha.upper : alpha.lower;
+  result.alpha_source = alpha.certified ? "certified upper bound" : "lower bound, not certified";
+  for (auto& o : result.scenarios) {
+    const SeedScenario& s = o.scenario;
+    const IterativeGains gains{s.kp, s.kd, s.beta};
+    ConditionOptions co;
+    co.gamma = s.gamma;
+    const ConditionsResult c = checkConditions(s.stiffness, gains, result.alpha, co);
+    o.conditions = c.toJson();
+    std::string failing;
+    for (const Condition& k : c.conditions)
+      if (!k.holds) failing += (failing.empty() ? "(" : ", (") + k.name + ")";
+    o.conditions_summary = failing.empty() ? "all hold" : failing + " fail";
+    o.rho_local = rhoLocal(seedArm(s.stiffness), gains, s.q_desired);
+  }
   result.interrupted = options.cancel && options.cancel->load();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -166,9 +191,12 @@ nlohmann::json ReproduceResult::toJson() const {
     s["report_saw"] = o.scenario.report_saw;
     s["peak_torque"] = toJsonArray(o.iterative.peak_torque);
     s["file"] = o.scenario.name + ".json";
+    s["conditions"] = o.conditions_summary;
+    s["rho_local"] = std::isfinite(o.rho_local) ? nlohmann::json(o.rho_local) : nlohmann::json();
     j["scenarios"].push_back(std::move(s));
   }
   j["period"] = period;
+  j["alpha"] = {{"value", alpha}, {"source", alpha_source}};
   j["model"] = "reduced";
   j["seconds"] = seconds;
   j["interrupted"] = interrupted;
@@ -189,7 +217,8 @@ std::string ReproduceResult::fullReport() const {
   s << briefReport() << "\n";
   for (const auto& o : scenarios)
     s << "  " << o.scenario.name << ": report saw \"" << o.scenario.report_saw << "\"; ejtune: " << o.measured.summary
-      << "\n";
+      << "; conditions (γ = " << o.scenario.gamma << "): " << o.conditions_summary << ", ρ_local "
+      << formatNumber(o.rho_local, 3) << "\n";
   return s.str();
 }
 
@@ -206,6 +235,8 @@ std::vector<RenderedFigure> writeReproduceReport(const ReproduceResult& result, 
     j["scenario"] = scenarioJson(o.scenario);
     j["measured"] = o.measured.toJson();
     j["gravity_at_target"] = toJsonArray(o.gravity_at_target);
+    j["conditions"] = o.conditions;
+    j["rho_local"] = std::isfinite(o.rho_local) ? nlohmann::json(o.rho_local) : nlohmann::json();
     j["iterative"] = o.iterative.toJson();
     j["pd"] = o.pd.toJson();
     std::ofstream(dir + "/" + o.scenario.name + ".json") << j.dump(2) << "\n";
@@ -226,7 +257,8 @@ std::vector<RenderedFigure> writeReproduceReport(const ReproduceResult& result, 
   page.paragraph("The five simulations of the seed report (SPEC §7) re-run: seed arm (3 uniform links of 1 m, 10, 7.5 and 5 kg, "
                  "B = I), reduced model, no dissipation, q_0 = (−π/2, 0, 0) at rest, timer T = " +
                  formatNumber(result.period, 3) + " s, convergence tolerance 1e-3 rad on ‖q − q_d‖∞ held for two periods "
-                 "(SPEC §2). Each scenario also runs the PD with the same K_P/β and K_D and no gravity compensation.");
+                 "(SPEC §2). Each scenario also runs the PD with the same K_P/β and K_D and no gravity compensation. "
+                 "The conditions use α = " + formatNumber(result.alpha, 7) + " (" + result.alpha_source + ").");
   page.heading("What the report saw, what ejtune measures");
   std::vector<std::vector<std::string>> rows;
   for (const auto& o : result.scenarios) {
@@ -237,10 +269,12 @@ std::vector<RenderedFigure> writeReproduceReport(const ReproduceResult& result, 
                     std::to_string(m.iterations) + " / " + std::to_string(m.updates),
                     formatNumber(m.final_error, 2), formatNumber(m.residual_error, 2),
                     formatNumber(m.link_amplitude, 2), formatNumber(m.theta_amplitude, 2),
-                    formatNumber(m.observed_ratio, 2), formatNumber(m.pd_final_error, 2)});
+                    formatNumber(m.observed_ratio, 2), formatNumber(o.rho_local, 2), o.conditions_summary,
+                    formatNumber(m.pd_final_error, 2)});
   }
   page.table({"scenario", "the report saw", "converged", "t_c [s]", "updates to t_c / in horizon", "final ‖e‖ [rad]",
-              "last-period max |e| [rad]", "link osc. ± [rad]", "θ osc. ± [rad]", "observed error ratio per update", "PD final ‖e‖ [rad]"},
+              "last-period max |e| [rad]", "link osc. ± [rad]", "θ osc. ± [rad]", "observed error ratio per update", "ρ_local", "(a)–(d) with the report's γ",
+              "PD final ‖e‖ [rad]"},
              rows);
   for (size_t k = 0; k < result.scenarios.size(); ++k) {
     const auto& o = result.scenarios[k];

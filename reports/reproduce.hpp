@@ -48,10 +48,15 @@ struct ScenarioOutcome {
   SimulationResult iterative, pd;
   ScenarioMeasures measured;
   Eigen::VectorXd gravity_at_target;  ///< g(q_d)
+  nlohmann::json conditions;          ///< (a)–(d) with the report's γ (analysis/conditions.hpp)
+  std::string conditions_summary;     ///< e.g. "all hold" or "(a), (b) fail"
+  double rho_local = NAN;             ///< of the infinite-dwell map at q_d
 };
 
 struct ReproduceResult {
   std::vector<ScenarioOutcome> scenarios;
+  double alpha = 0.0;        ///< α of the seed arm (certified upper bound), used by the conditions
+  std::string alpha_source;
   double period = 3.0;
   double seconds = 0.0;  ///< wall time of the simulations
   bool interrupted = false;

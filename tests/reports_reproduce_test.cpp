@@ -110,6 +110,14 @@ TEST(ReportsReproduce, SeedRunsBehaveAsThePhysicsSays) {
   const ScenarioOutcome& kd200 = find(r, "low-kd200");
   EXPECT_FALSE(kd200.measured.converged);
   EXPECT_GT(kd200.measured.theta_amplitude, 5 * find(r, "low").measured.theta_amplitude);
+  // The theory column: the report chose γ = 35 for "high" inside the bounds and said "medium"
+  // violates (a) (λ_min(K) = 1500 < γα = 5·339.44) and (b) (200 < α); SPEC §4 gives ρ_local ≈ 0.27
+  // for "high". q_d = 0 puts every link horizontal, where ∂g/∂q = 0, so ρ_local = 0 there.
+  EXPECT_EQ(find(r, "high").conditions_summary, "all hold");
+  EXPECT_NE(find(r, "medium").conditions_summary.find("(a), (b)"), std::string::npos);
+  EXPECT_NEAR(find(r, "high").rho_local, 0.27, 0.005);
+  EXPECT_NEAR(mz.rho_local, 0.0, 1e-12);
+  EXPECT_NEAR(r.alpha, 339.44, 0.01);
   // Every iterative run ends closer to q_d than its PD baseline (which has no gravity learning).
   for (const auto& o : r.scenarios) EXPECT_LT(o.measured.final_error, o.measured.pd_final_error) << o.scenario.name;
 }

@@ -14,7 +14,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 command -v chromium > /dev/null || fail "chromium is not installed (scripts/install-deps.sh installs it)"
 
 "$EJTUNE" region "$SRC/arms/seed-3r.yaml" --stiffness 2100,4500,1500 --kp 200 --kd 150 --beta 0.3 \
-  --q0=-pi/2,0,0 --qd=0,0,0 --duration 24 --alpha 339.44 \
+  --q0=-pi/2,0,0 --qd=0,0,0 --duration 24 \
   --x stiffness_scale:0.2:4 --y kp_scale:0.5:4 --resolution 12 --coarse 5 --threads 2 \
   --out "$WORK/out" --json > "$WORK/region.json.out" 2> "$WORK/region.err" || { cat "$WORK/region.err"; fail "region exited $?"; }
 
@@ -29,6 +29,9 @@ assert "overlap" in r and "theory_simulated" in r["overlap"]
 assert r["overlap"]["theory_simulated"] <= min(r["theory"]["area"], r["simulated"]["area"]) + 1e-9
 assert r["simulations"]["full_grid"] == 144
 assert printed["theory"]["area"] == r["theory"]["area"]
+# α computed (no --alpha): the certified upper end of the bracket, the seed arm's 339.44 (SPEC §1)
+assert r["alpha"]["source"].startswith("certified"), r["alpha"]
+assert abs(r["alpha"]["value"] - 339.44) < 0.01, r["alpha"]
 rows = list(csv.DictReader(open(os.path.join(out, "samples.csv"))))
 assert len(rows) == r["samples"], (len(rows), r["samples"])
 assert sum(row["simulated"] == "1" for row in rows) == r["simulations"]["used"]
