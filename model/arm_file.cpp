@@ -213,7 +213,16 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       chain = loadUrdfChain(arm.urdf_file, arm.gravity, std::vector<double>(m.data(), m.data() + n), path);
     }
     arm.rigid = chain.model;
-    if (!arm.limits && chain.has_limits) arm.limits = JointLimits{chain.lower, chain.upper};
+    // The URDF's limits are the α domain; a continuous joint among limited ones spans a full
+    // turn, [−π, π] (the torus in that coordinate).
+    if (!arm.limits && chain.lower.array().isFinite().any()) {
+      JointLimits box{chain.lower, chain.upper};
+      for (int i = 0; i < n; ++i) {
+        if (!std::isfinite(box.lower[i])) box.lower[i] = -M_PI;
+        if (!std::isfinite(box.upper[i])) box.upper[i] = M_PI;
+      }
+      arm.limits = box;
+    }
   }
   return arm;
 }

@@ -1,12 +1,225 @@
+// URDF → SpatialChain (SPEC §1): walk from the root link, merging every link attached by fixed
+// joints into the body it hangs from, and following the one revolute (or continuous) joint that
+// leaves each body. Parsing is urdfdom's; its console messages are captured for our error text.
 #include "model/urdf_chain.hpp"
 
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
 #include "model/input_error.hpp"
+#include "model/spatial_arm.hpp"
 
 namespace ejtune {
 
-UrdfChainInfo loadUrdfChain(const std::string& urdf_path, double, const std::vector<double>&,
-                            const std::string& arm_file) {
-  throw InputError(arm_file, 0, "kind", "URDF arms are not built yet: " + urdf_path);
+namespace {
+
+// Collects urdfdom's error and warning lines while it parses, instead of printing them.
+class CapturedConsole : public console_bridge::OutputHandler {
+ public:
+  CapturedConsole() { console_bridge::useOutputHandler(this); }
+  ~CapturedConsole() override { console_bridge::restorePreviousOutputHandler(); }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
+  }
+  std::string messages;
+};
+
+// A rigid transform: x_parent = rotation · x_child + translation.
+struct Placement {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Placement then(const Placement& inner) const {
+    return {rotation * inner.rotation, rotation * inner.translation + translation};
+  }
+};
+
+Placement fromPose(const urdf::Pose& pose) {
+  const auto& r = pose.rotation;
+  Placement p;
+  p.rotation = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
+  p.translation = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return p;
+}
+
+Eigen::Matrix3d pointInertia(const Eigen::Vector3d& r) {
+  return r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose();
+}
+
+class ChainBuilder {
+ public:
+  ChainBuilder(std::string urdf_path, std::string arm_file)
+      : urdf_path_(std::move(urdf_path)), arm_file_(std::move(arm_file)) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(arm_file_, 0, "urdf", urdf_path_ + ": " + what);
+  }
+
+  // Adds a link's inertial (given in its own frame, placed by `where` in the body frame) to the
+  // body that one joint moves.
+  void addInertial(const urdf::Link& link, const Placement& where, SpatialJointDescription& body) {
+    if (!link.inertial) return;
+    const urdf::Inertial& in = *link.inertial;
+    if (!std::isfinite(in.mass) || in.mass < 0.0)
+      fail("link '" + link.name + "' has a negative or non-finite mass");
+    if (in.mass == 0.0) return;
+    Eigen::Matrix3d I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    if (!I.allFinite()) fail("link '" + link.name + "' has a non-finite inertia");
+    const double scale = std::max(I.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues().minCoeff() < -1e-9 * scale)
+      fail("link '" + link.name + "' has an inertia that is not positive semi-definite");
+    const Placement frame = where.then(fromPose(in.origin));  // inertial frame in the body frame
+    const Eigen::Vector3d com = frame.translation;
+    const Eigen::Matrix3d inertia = frame.rotation * I * frame.rotation.transpose();
+    // Parallel-axis merge of (m1, c1, I1) and (m2, c2, I2), both about their own centres.
+    const double total = body.mass + in.mass;
+    const Eigen::Vector3d merged = (body.mass * body.com + in.mass * com) / total;
+    body.inertia += inertia + body.mass * pointInertia(body.com - merged) +
+                    in.mass * pointInertia(com - merged);
+    body.com = merged;
+    body.mass = total;
+  }
+
+  UrdfChainInfo build(const urdf::ModelInterface& model, double gravity,
+                      const std::vector<double>& rotor_mass) {
+    urdf::LinkConstSharedPtr root = model.getRoot();
+    if (!root) fail("has no root link");
+    std::vector<SpatialJointDescription> joints;
+    std::vector<double> lower, upper;
+    std::vector<bool> limited;
+
+    // Each pass collects one rigid group (a moving link and everything fixed to it) and finds
+    // the single moving joint that leaves it.
+    urdf::LinkConstSharedPtr group_root = root;
+    int body = -1;  // index of the joint that moves the current group; −1 in the fixed base
+    for (;;) {
+      struct Pending {
+        urdf::LinkConstSharedPtr link;
+        Placement where;
+      };
+      std::vector<Pending> stack{{group_root, Placement{}}};
+      const urdf::Joint* next = nullptr;
+      Placement next_where;
+      while (!stack.empty()) {
+        const Pending p = stack.back();
+        stack.pop_back();
+        if (body >= 0) addInertial(*p.link, p.where, joints[body]);
+        for (const auto& joint : p.link->child_joints) {
+          const Placement origin = p.where.then(fromPose(joint->parent_to_joint_origin_transform));
+          const urdf::LinkConstSharedPtr child = model.getLink(joint->child_link_name);
+          if (!child) fail("joint '" + joint->name + "' names a missing child link");
+          switch (joint->type) {
+            case urdf::Joint::FIXED:
+              stack.push_back({child, origin});
+              break;
+            case urdf::Joint::REVOLUTE:
+            case urdf::Joint::CONTINUOUS:
+              if (joint->mimic) fail("joint '" + joint->name + "' mimics another joint; a serial chain of independent joints is needed");
+              if (next != nullptr)
+                fail("not a serial chain: joints '" + next->name + "' and '" + joint->name +
+                     "' both leave link '" + p.link->name + "' (or links fixed to it)");
+              next = joint.get();
+              next_where = origin;
+              break;
+            default:
+              fail("joint '" + joint->name + "' is of type " + typeName(joint->type) +
+                   "; only revolute and continuous joints are supported (fixed joints are merged)");
+          }
+        }
+      }
+      if (next == nullptr) break;
+      if (static_cast<int>(joints.size()) == kMaxDof)
+        fail("more than " + std::to_string(kMaxDof) + " revolute joints");
+      SpatialJointDescription d;
+      d.name = next->name;
+      d.origin_rotation = next_where.rotation;
+      d.origin_translation = next_where.translation;
+      d.axis = Eigen::Vector3d(next->axis.x, next->axis.y, next->axis.z);
+      if (!(d.axis.norm() > 1e-12) || !d.axis.allFinite()) fail("joint '" + next->name + "' has a zero axis");
+      d.axis.normalize();
+      double lo = -std::numeric_limits<double>::infinity();
+      double hi = std::numeric_limits<double>::infinity();
+      const bool has_limit = next->type == urdf::Joint::REVOLUTE;
+      if (has_limit) {
+        if (!next->limits) fail("revolute joint '" + next->name + "' has no <limit>");
+        lo = next->limits->lower;
+        hi = next->limits->upper;
+        if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi))
+          fail("revolute joint '" + next->name + "' needs finite limits with lower < upper");
+      }
+      joints.push_back(d);
+      lower.push_back(lo);
+      upper.push_back(hi);
+      limited.push_back(has_limit);
+      body = static_cast<int>(joints.size()) - 1;
+      group_root = model.getLink(next->child_link_name);
+    }
+    if (joints.empty()) fail("has no revolute or continuous joint");
+    if (!rotor_mass.empty() && rotor_mass.size() != joints.size())
+      fail("rotor_mass has " + std::to_string(rotor_mass.size()) + " entries for " +
+           std::to_string(joints.size()) + " joints");
+
+    UrdfChainInfo info;
+    try {
+      info.model = std::make_shared<SpatialArm>(
+          SpatialChain::fromJointDescriptions(joints, gravity, rotor_mass));
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+    const int n = static_cast<int>(joints.size());
+    info.lower = Eigen::Map<const Eigen::VectorXd>(lower.data(), n);
+    info.upper = Eigen::Map<const Eigen::VectorXd>(upper.data(), n);
+    info.has_limits = true;
+    for (int i = 0; i < n; ++i) {
+      info.joint_names.push_back(joints[i].name);
+      info.has_limits = info.has_limits && limited[i];
+    }
+    return info;
+  }
+
+ private:
+  static std::string typeName(int type) {
+    switch (type) {
+      case urdf::Joint::PRISMATIC: return "prismatic";
+      case urdf::Joint::FLOATING: return "floating";
+      case urdf::Joint::PLANAR: return "planar";
+      default: return "unknown";
+    }
+  }
+
+  std::string urdf_path_;
+  std::string arm_file_;
+};
+
+}  // namespace
+
+UrdfChainInfo loadUrdfChain(const std::string& urdf_path, double gravity,
+                            const std::vector<double>& rotor_mass, const std::string& arm_file) {
+  ChainBuilder builder(urdf_path, arm_file);
+  std::ifstream in(urdf_path);
+  if (!in) builder.fail("cannot open the URDF file");
+  std::stringstream text;
+  text << in.rdbuf();
+
+  urdf::ModelInterfaceSharedPtr model;
+  std::string messages;
+  {
+    CapturedConsole console;
+    try {
+      model = urdf::parseURDF(text.str());
+    } catch (const std::exception& e) {
+      console.messages += (console.messages.empty() ? "" : "; ") + std::string(e.what());
+    }
+    messages = console.messages;
+  }
+  if (!model) builder.fail("not a valid URDF" + (messages.empty() ? std::string() : ": " + messages));
+  return builder.build(*model, gravity, rotor_mass);
 }
 
 }  // namespace ejtune

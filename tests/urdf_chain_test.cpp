@@ -1,0 +1,233 @@
+// Loading URDF arms (SPEC §1, §9): the seed arm written as a URDF is the planar model; fixed
+// joints merge; the iiwa loads with its limits; everything else is a clear InputError.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "model/arm_file.hpp"
+#include "model/elastic_plant.hpp"
+#include "model/input_error.hpp"
+#include "model/urdf_chain.hpp"
+
+namespace ejtune {
+namespace {
+
+const std::string kArms = std::string(EJTUNE_SOURCE_DIR) + "/arms/";
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ejtune_urdf_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Every dynamics quantity of two models agrees at random configurations and rates.
+void expectSameDynamics(const RigidBodyModel& a, const RigidBodyModel& b, unsigned seed) {
+  ASSERT_EQ(a.dof(), b.dof());
+  const int n = a.dof();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::VectorXd q(n), qd(n);
+    for (int i = 0; i < n; ++i) q[i] = u(rng), qd[i] = u(rng);
+    Eigen::VectorXd ga(n), gb(n), ca(n), cb(n);
+    Eigen::MatrixXd Ga(n, n), Gb(n, n), Ma(n, n), Mb(n, n);
+    a.gravity(q, ga), b.gravity(q, gb);
+    a.gravityJacobian(q, Ga), b.gravityJacobian(q, Gb);
+    a.massMatrix(q, Ma), b.massMatrix(q, Mb);
+    a.coriolis(q, qd, ca), b.coriolis(q, qd, cb);
+    EXPECT_NEAR(a.potential(q), b.potential(q), 1e-10);
+    EXPECT_LT((ga - gb).norm(), 1e-10);
+    EXPECT_LT((Ga - Gb).norm(), 1e-10);
+    EXPECT_LT((Ma - Mb).norm(), 1e-10);
+    EXPECT_LT((ca - cb).norm(), 1e-10);
+  }
+}
+
+TEST(UrdfChain, SeedArmAsUrdfIsThePlanarModel) {
+  const Arm planar = loadArmFile(kArms + "seed-3r.yaml");
+  const Arm urdf = loadArmFile(kArms + "seed-3r-urdf.yaml");
+  EXPECT_EQ(urdf.kind, ArmKind::urdf);
+  EXPECT_EQ(urdf.planar(), nullptr);
+  expectSameDynamics(*planar.rigid, *urdf.rigid, 1);
+  EXPECT_FALSE(urdf.limits.has_value()) << "continuous joints: α over the torus, as the planar arm";
+  EXPECT_EQ(urdf.drives.stiffness, planar.drives.stiffness);
+}
+
+TEST(UrdfChain, RotorMassesAreThePlanarModelsPointMassesAtTheJoints) {
+  const Arm planar = loadArmFile(kArms + "seed-3r.yaml");
+  const std::vector<double> rotor{2.0, 3.0, 4.0};
+  const PlanarArm with_rotors(planar.links, 9.81, rotor);
+  const UrdfChainInfo chain = loadUrdfChain(kArms + "seed-3r.urdf", 9.81, rotor, "test");
+  expectSameDynamics(with_rotors, *chain.model, 2);
+
+  // And through the arm file's joints.rotor_mass.
+  std::ifstream in(kArms + "seed-3r-urdf.yaml");
+  std::stringstream text;
+  text << in.rdbuf() << "  rotor_mass: [2, 3, 4]\n";
+  const Arm arm = parseArmYaml(text.str(), kArms + "seed-3r-urdf.yaml");
+  expectSameDynamics(with_rotors, *arm.rigid, 3);
+}
+
+// The seed arm with link 2 cut in two halves joined by a fixed joint that also turns the frame
+// (roll 90°: the second half's y is the first's z), and a heavy fixed base that must not count.
+const char* kSplitSeed = R"(<?xml version="1.0"?>
+<robot name="split">
+  <link name="world"/>
+  <joint name="mount" type="fixed"><parent link="world"/><child link="base"/></joint>
+  <link name="base"><inertial><origin xyz="0 0 -0.2"/><mass value="50"/>
+    <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+  <joint name="joint_1" type="continuous"><parent link="base"/><child link="link_1"/>
+    <axis xyz="0 -1 0"/></joint>
+  <link name="link_1"><inertial><origin xyz="0.5 0 0"/><mass value="10"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.8333333333333334" iyz="0" izz="0.8333333333333334"/></inertial></link>
+  <joint name="joint_2" type="continuous"><parent link="link_1"/><child link="link_2a"/>
+    <origin xyz="1 0 0"/><axis xyz="0 -1 0"/></joint>
+  <link name="link_2a"><inertial><origin xyz="0.25 0 0"/><mass value="3.75"/>
+    <inertia ixx="0.0003" ixy="0" ixz="0" iyy="0.078125" iyz="0" izz="0.078125"/></inertial></link>
+  <joint name="cut" type="fixed"><parent link="link_2a"/><child link="link_2b"/>
+    <origin xyz="0.5 0 0" rpy="1.5707963267948966 0 0"/></joint>
+  <link name="link_2b"><inertial><origin xyz="0.25 0 0"/><mass value="3.75"/>
+    <inertia ixx="0.0003" ixy="0" ixz="0" iyy="0.078125" iyz="0" izz="0.078125"/></inertial></link>
+  <joint name="joint_3" type="continuous"><parent link="link_2b"/><child link="link_3"/>
+    <origin xyz="0.5 0 0"/><axis xyz="0 0 1"/></joint>
+  <link name="link_3"><inertial><origin xyz="0.5 0 0"/><mass value="5"/>
+    <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.4166666666666667" iyz="0" izz="0.4166666666666667"/></inertial></link>
+</robot>)";
+
+TEST(UrdfChain, FixedJointsMergeIntoTheirParent) {
+  // Two half rods of 3.75 kg, 0.5 m: together 7.5 kg, com at 0.5 m, 2(m l²/12 + m (l/2)²) =
+  // 0.625 = 7.5·1²/12 about it, the seed's link 2.
+  const Arm planar = loadArmFile(kArms + "seed-3r.yaml");
+  const UrdfChainInfo chain = loadUrdfChain(writeTemp("split.urdf", kSplitSeed), 9.81, {}, "split.yaml");
+  EXPECT_EQ(chain.joint_names, (std::vector<std::string>{"joint_1", "joint_2", "joint_3"}));
+  expectSameDynamics(*planar.rigid, *chain.model, 4);
+}
+
+TEST(UrdfChain, IiwaLoadsWithItsJointLimits) {
+  const Arm arm = loadArmFile(kArms + "iiwa7.yaml");
+  ASSERT_EQ(arm.dof(), 7);
+  ASSERT_TRUE(arm.limits.has_value());
+  // The URDF's values, <limit lower=... upper=...>.
+  const double big = 2.96705972839, small = 2.09439510239, last = 3.05432619099;
+  const Eigen::VectorXd upper = (Eigen::VectorXd(7) << big, small, big, small, big, small, last).finished();
+  EXPECT_LT((arm.limits->upper - upper).norm(), 1e-12);
+  EXPECT_LT((arm.limits->lower + upper).norm(), 1e-12);
+  const UrdfChainInfo chain = loadUrdfChain(arm.urdf_file, 9.81, {}, "iiwa7.yaml");
+  EXPECT_EQ(chain.joint_names.front(), "joint_1");
+  EXPECT_EQ(chain.joint_names.back(), "joint_7");
+  EXPECT_TRUE(chain.has_limits);
+
+  // At q = 0 the joint frames stack up along z; composing the URDF's rpy's by hand, each link's
+  // com height is the joint height plus the com coordinate its frame maps onto world z:
+  // link_1 z, link_2 y, link_3 z, link_4 y, link_5 z, link_6 y, link_7 z.
+  const double height[7] = {0.1575 + 0.12, 0.36 + 0.059, 0.5645 + 0.13, 0.78 + 0.067,
+                            0.9645 + 0.076, 1.18 + 0.0006, 1.261 + 0.02};
+  const double mass[7] = {4, 4, 3, 2.7, 1.7, 1.8, 0.3};
+  double U = 0.0;
+  for (int i = 0; i < 7; ++i) U += 9.81 * mass[i] * height[i];
+  EXPECT_NEAR(arm.rigid->potential(Eigen::VectorXd::Zero(7)), U, 1e-9);
+}
+
+TEST(UrdfChain, JointsLimitsInTheArmFileOverrideTheUrdf) {
+  std::ifstream in(kArms + "iiwa7.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml += "  limits: [[-1, 1], [-1, 1], [-1, 1], [-1, 1], [-1, 1], [-1, 1], [-0.5, 0.5]]\n";
+  const Arm arm = parseArmYaml(yaml, kArms + "iiwa7.yaml");
+  ASSERT_TRUE(arm.limits.has_value());
+  EXPECT_EQ(arm.limits->upper[6], 0.5);
+  EXPECT_EQ(arm.limits->lower[0], -1.0);
+}
+
+TEST(UrdfChain, TheCompleteModelStaysPlanarOnly) {
+  const Arm arm = loadArmFile(kArms + "iiwa7.yaml");
+  EXPECT_THROW(ElasticJointPlant(arm, DriveModel::complete), InputError);
+  EXPECT_NO_THROW(ElasticJointPlant(arm, DriveModel::reduced));
+}
+
+std::string oneJointUrdf(const std::string& type, const std::string& extra = "") {
+  return R"(<robot name="r"><link name="a"/><joint name="bad_joint" type=")" + type +
+         R"("><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+         <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+         <link name="b"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>)" +
+         extra + "</robot>";
+}
+
+// The message names the arm file, and the joint or reason.
+void expectInputError(const std::string& urdf_text, const std::string& needle) {
+  const std::string path = writeTemp("bad.urdf", urdf_text);
+  try {
+    loadUrdfChain(path, 9.81, {}, "my-arm.yaml");
+    ADD_FAILURE() << "no error for " << needle;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "my-arm.yaml");
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(UrdfChain, NonRevoluteJointsAreInputErrorsNamingTheJoint) {
+  for (const std::string type : {"prismatic", "floating", "planar"}) {
+    SCOPED_TRACE(type);
+    expectInputError(oneJointUrdf(type), "bad_joint");
+    expectInputError(oneJointUrdf(type), type);
+  }
+}
+
+TEST(UrdfChain, BrokenChainsAreInputErrors) {
+  expectInputError("<robot name='r'><link name='a'/></robot>", "no revolute");
+  expectInputError("<robot name='r'><link name='a'/>", "not a valid URDF");
+  expectInputError("not xml at all", "not a valid URDF");
+  // Two moving branches from one link.
+  expectInputError(oneJointUrdf("revolute", R"(<joint name="second" type="revolute"><parent link="a"/>
+      <child link="c"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint><link name="c"/>)"),
+                   "not a serial chain");
+  // A mimic joint is not independent.
+  expectInputError(R"(<robot name="r"><link name="a"/>
+      <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint><link name="b"/>
+      <joint name="j2" type="revolute"><parent link="b"/><child link="c"/><mimic joint="j1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint><link name="c"/></robot>)",
+                   "mimic");
+  // An inertia that no body has.
+  expectInputError(R"(<robot name="r"><link name="a"/><joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint>
+      <link name="b"><inertial><mass value="1"/><inertia ixx="-1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>)",
+                   "positive semi-definite");
+  expectInputError(oneJointUrdf("revolute").replace(oneJointUrdf("revolute").find("lower=\"-1\""), 10, "lower=\"2\" "),
+                   "lower < upper");
+}
+
+TEST(UrdfChain, AMissingUrdfIsReportedByTheArmFile) {
+  const std::string arm = writeTemp("lost.yaml",
+                                    "kind: urdf\nurdf: nowhere.urdf\njoints:\n  stiffness: [1]\n  rotor_inertia: [1]\n");
+  try {
+    loadArmFile(arm);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), arm);
+    EXPECT_EQ(e.field(), "urdf");
+  }
+}
+
+TEST(UrdfChain, TheCommandLineExitsTwoOnABadUrdf) {
+  writeTemp("slide.urdf", oneJointUrdf("prismatic"));
+  const std::string arm = writeTemp("slide.yaml",
+                                    "kind: urdf\nurdf: slide.urdf\njoints:\n  stiffness: [1]\n  rotor_inertia: [1]\n");
+  const std::string err = writeTemp("slide.err", "");
+  const std::string command = std::string(EJTUNE_BINARY) + " simulate " + arm +
+                              " --kp 1 --kd 1 --beta 0.3 --q0 0 --qd 0 --json > /dev/null 2> " + err;
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream in(err);
+  std::stringstream message;
+  message << in.rdbuf();
+  EXPECT_NE(message.str().find("slide.yaml"), std::string::npos) << message.str();
+  EXPECT_NE(message.str().find("bad_joint"), std::string::npos) << message.str();
+}
+
+}  // namespace
+}  // namespace ejtune
