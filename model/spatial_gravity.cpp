@@ -47,22 +47,29 @@ void spatialGravityJacobianEnclosure(const SpatialChain& chain, const ConstVecRe
     W[d] = std::min(bound, chain.momentBound(d));
   }
   const double margin = 1e-12 * g0 * chain.subtreeMomentBound(0);
-
+  // The remainder ½ g0 Σ_ij h_min(i,j,c) W_max(i,j,d) r_i r_j: h is 1 except h_1, so per d
+  // Σ_all = Σ_ij W_max(i,j,d) r_i r_j and Σ_first = the part with i or j the first joint give
+  // h_1 Σ_all for c = first joint and Σ_all − (1 − h_1) Σ_first otherwise.
+  std::array<double, kMaxDof> sum_all, sum_first;
+  for (int d = 0; d < n; ++d) {
+    double all = 0.0, first = 0.0;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const double term = W[std::max(std::max(i, j), d)] * r[i] * r[j];
+        all += term;
+        if (i == 0 || j == 0) first += term;
+      }
+    }
+    sum_all[d] = all;
+    sum_first[d] = first;
+  }
   for (int d = 0; d < n; ++d) {
     for (int c = 0; c <= d; ++c) {
       const double value = g0 * crossZ(f.axis[c], m.lever[d]);
       double linear = 0.0;
       for (int j = 0; j < n; ++j) linear += std::abs(third(c, d, j)) * r[j];
-      // ½ Σ_ij g0 h_min(i,j,c) W_max(i,j,d) r_i r_j  (c ≤ d, so min/max only need i, j).
-      double quadratic = 0.0;
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          const int a = std::min(std::min(i, j), c);
-          const int e = std::max(std::max(i, j), d);
-          quadratic += h[a] * W[e] * r[i] * r[j];
-        }
-      }
-      quadratic *= 0.5 * g0;
+      const double quadratic =
+          0.5 * g0 * (c == 0 ? h[0] * sum_all[d] : sum_all[d] - (1.0 - h[0]) * sum_first[d]);
       const double taylor_radius = linear + quadratic + margin;
       // Intersect with the global |G_cd| ≤ g0 h_c W_d.
       const double cap = g0 * h[c] * W[d] + margin;
