@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <unistd.h>
 
 #include "model/arm_file.hpp"
 #include "model/elastic_plant.hpp"
@@ -17,9 +18,20 @@ namespace {
 
 const std::string kArms = std::string(EJTUNE_SOURCE_DIR) + "/arms/";
 
+// A per-process scratch directory, removed at exit.
+const std::filesystem::path& scratchDirectory() {
+  struct Scratch {
+    std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                 ("ejtune_urdf_test_" + std::to_string(::getpid()));
+    Scratch() { std::filesystem::create_directories(path); }
+    ~Scratch() { std::filesystem::remove_all(path); }
+  };
+  static const Scratch scratch;
+  return scratch.path;
+}
+
 std::string writeTemp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / ("ejtune_urdf_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const auto& dir = scratchDirectory();
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
   return path;
