@@ -50,6 +50,28 @@ class EnclosureBoxBound final : public BoxBound {
 
   const char* name() const override { return "enclosure"; }
 
+  // The widest coordinate, weighted by how strongly it moves H (alpha_certified.hpp): bisect the
+  // coordinate whose collapse to its midpoint shrinks the enclosure's radius most. A coordinate
+  // H does not depend on (a first joint about the vertical, a last joint whose link has its
+  // centre of mass on the axis) then never gets split, however wide. Falls back to the widest.
+  int splitDimension(const ConstVecRef& lower, const ConstVecRef& upper) const override {
+    MatN C(n_, n_), R(n_, n_);
+    model_.gravityJacobianEnclosure(lower, upper, C, R);
+    const double full = R.norm();
+    VecN lo = lower, hi = upper;
+    int best = -1;
+    double best_gain = 0.0;
+    for (int j = 0; j < n_; ++j) {
+      lo[j] = hi[j] = 0.5 * (lower[j] + upper[j]);
+      model_.gravityJacobianEnclosure(lo, hi, C, R);
+      const double gain = full - R.norm();
+      if (gain > best_gain) best_gain = gain, best = j;
+      lo[j] = lower[j];
+      hi[j] = upper[j];
+    }
+    return best >= 0 ? best : BoxBound::splitDimension(lower, upper);
+  }
+
  private:
   const RigidBodyModel& model_;
   int n_;
