@@ -37,7 +37,7 @@ struct AlphaOptions {
   Sampler sampler = Sampler::sobol;
   double relative_gap = 1e-9; ///< certified: stop when upper − lower ≤ relative_gap · lower
   long max_boxes = 2'000'000; ///< certified: branch-and-bound budget
-  double max_seconds = 60.0;  ///< overall time budget
+  double max_seconds = 8.0;   ///< overall time budget: the bracket found by then is reported, with stop_reason saying so
   bool progress = false;      ///< progress lines on stderr (from 1 s into a run, then every second)
   BoxBound box_bound = BoxBound::automatic;
   int polish_starts = 8;      ///< optimization: local polishes from the best samples

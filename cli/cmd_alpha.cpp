@@ -75,7 +75,7 @@ const Registrar registrar({10, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--seed", flags->seed, "sampling seed (default 1)");
   sub->add_option("--sampler", flags->sampler, "sobol|uniform (default sobol)");
   sub->add_option("--rtol", flags->rtol, "certified: stop when upper − lower ≤ rtol·lower (default 1e-9)");
-  sub->add_option("--max-seconds", flags->max_seconds, "time budget [s] (default 60)");
+  sub->add_option("--max-seconds", flags->max_seconds, "time budget [s] (default 8; the bracket reached by then is reported)");
   sub->add_option("--max-boxes", flags->max_boxes, "certified: branch-and-bound budget (default 2e6)");
   sub->add_option("--bound", flags->bound, "certified box bound: auto|planar|enclosure (default auto)");
   sub->add_flag("--quiet", flags->quiet, "no progress lines on stderr");
