@@ -1,0 +1,137 @@
+// ejtune tune: gains that converge fastest on a scenario set (SPEC §5, §8): Ipopt on a smooth
+// surrogate, NLopt on the simulated worst case, then verification on held-out scenarios too.
+// Strict and infeasible: exit 3 with the reason.
+#include <fstream>
+#include <iostream>
+
+#include "cli/common.hpp"
+#include "model/input_error.hpp"
+#include "tuner/tuner.hpp"
+
+namespace ejtune::cli {
+namespace {
+
+struct TuneFlags {
+  ArmFlags arm;
+  OutputFlags output;
+  std::string mode = "strict", trigger = "timer", surrogate = "dwell", model = "reduced";
+  std::string scenarios, q0, qd, tol, torque_limit, alpha;
+  std::string kp_range, kd_range, period_range, ramp_range, threshold_range, min_dwell_range;
+  std::optional<int> random;
+  std::uint64_t seed = 1;
+  int holdout = 4;
+  long evaluations = 1200;
+  std::string time_budget, max_horizon;
+  unsigned threads = 0;
+  bool quiet = false, no_global = false;
+};
+
+int run(const TuneFlags& f) {
+  const Arm arm = loadArm(f.arm);
+  const int n = arm.dof();
+  TuneOptions options;
+  if (f.mode == "strict") options.mode = TuneMode::strict;
+  else if (f.mode == "relaxed") options.mode = TuneMode::relaxed;
+  else throw InputError("--mode", 0, "--mode", "must be strict or relaxed, not '" + f.mode + "'");
+  if (f.trigger == "timer") options.trigger = UpdateTrigger::Kind::timer;
+  else if (f.trigger == "velocity") options.trigger = UpdateTrigger::Kind::velocity;
+  else if (f.trigger == "either") options.trigger = UpdateTrigger::Kind::either;
+  else throw InputError("--trigger", 0, "--trigger", "must be timer, velocity or either, not '" + f.trigger + "'");
+  if (f.surrogate == "dwell") options.surrogate = SurrogateKind::dwell;
+  else if (f.surrogate == "settle") options.surrogate = SurrogateKind::settle;
+  else throw InputError("--surrogate", 0, "--surrogate", "must be dwell or settle, not '" + f.surrogate + "'");
+  options.model = parseDriveModel(f.model);
+  if (!f.tol.empty()) options.tolerance = parseScalarFlag(f.tol, "--tol");
+  if (!(options.tolerance > 0)) throw InputError("--tol", 0, "--tol", "must be positive");
+  if (!f.torque_limit.empty()) {
+    options.torque_limit = parseVectorFlag(f.torque_limit, n, "--torque-limit");
+    if ((options.torque_limit.array() <= 0).any())
+      throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
+  }
+  if (!f.alpha.empty()) {
+    options.alpha = parseScalarFlag(f.alpha, "--alpha");
+    if (!(*options.alpha > 0) || !std::isfinite(*options.alpha))
+      throw InputError("--alpha", 0, "--alpha", "must be positive and finite");
+  }
+  if (!f.kp_range.empty()) options.bounds.kp_over_beta = parseRange(f.kp_range, "--kp-range");
+  if (!f.kd_range.empty()) options.bounds.kd = parseRange(f.kd_range, "--kd-range");
+  if (!f.period_range.empty()) options.bounds.period = parseRange(f.period_range, "--period-range");
+  if (!f.ramp_range.empty()) options.bounds.ramp = parseRange(f.ramp_range, "--ramp-range");
+  if (!f.threshold_range.empty()) options.bounds.threshold = parseRange(f.threshold_range, "--threshold-range");
+  if (!f.min_dwell_range.empty()) options.bounds.min_dwell = parseRange(f.min_dwell_range, "--min-dwell-range");
+  resolveBounds(options.bounds, arm.drives.stiffness, arm.drives.rotor_inertia);  // checks them now
+  if (f.holdout < 0) throw InputError("--holdout", 0, "--holdout", "must be non-negative");
+  if (f.evaluations < 1) throw InputError("--evaluations", 0, "--evaluations", "must be at least 1");
+  options.stage2_evaluations = f.evaluations;
+  if (!f.time_budget.empty()) {
+    options.stage2_seconds = parseScalarFlag(f.time_budget, "--time-budget");
+    if (!(options.stage2_seconds > 0)) throw InputError("--time-budget", 0, "--time-budget", "must be positive");
+  }
+  if (!f.max_horizon.empty()) {
+    options.max_horizon = parseScalarFlag(f.max_horizon, "--max-horizon");
+    if (!(options.max_horizon > 0)) throw InputError("--max-horizon", 0, "--max-horizon", "must be positive");
+  }
+  options.threads = f.threads;
+  options.global = !f.no_global;
+  options.progress = !f.quiet;
+
+  ScenarioRequest request;
+  request.file = f.scenarios;
+  request.random = f.random;
+  request.seed = f.seed;
+  if (!f.q0.empty()) request.q0 = parseVectorFlag(f.q0, n, "--q0");
+  if (!f.qd.empty()) request.qd = parseVectorFlag(f.qd, n, "--qd");
+  const std::vector<Scenario> scenarios = resolveScenarios(request, arm);
+  const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.seed);
+  const std::string out = prepareOutDir(f.output);
+
+  const TuneResult result = tune(arm, scenarios, held_out, options);
+  const nlohmann::json json = result.toJson();
+  emit(f.output, json, result.fullReport());
+  if (!result.feasible) throw NoSolution(result.reason);
+  if (!out.empty()) {
+    writeGainSet(out + "/gains.yaml", result.gains);
+    std::ofstream(out + "/tune.json") << json.dump(2) << "\n";
+    writeScenarioFile(out + "/scenarios.yaml", scenarios);
+    if (!held_out.empty()) writeScenarioFile(out + "/held_out.yaml", held_out);
+    std::cerr << "tune: wrote " << out << "/gains.yaml, tune.json, scenarios.yaml"
+              << (held_out.empty() ? "" : ", held_out.yaml") << "\n";
+  }
+  return kSuccess;
+}
+
+const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
+  auto flags = std::make_shared<TuneFlags>();
+  CLI::App* sub = app.add_subcommand("tune", "find the gains that converge fastest, verified in simulation");
+  addArmFlags(sub, flags->arm);
+  sub->add_option("--mode", flags->mode, "strict: impose (a)-(d); relaxed: report them only (default strict)");
+  sub->add_option("--scenarios", flags->scenarios, "scenario file: a YAML list of {q0, qd}");
+  sub->add_option("--random", flags->random, "N random start/target pairs over the joint domain");
+  sub->add_option("--seed", flags->seed, "seed of --random; held-out scenarios use seed + 1 (default 1)");
+  sub->add_option("--q0", flags->q0, "a start (with --qd), always part of the tuning set");
+  sub->add_option("--qd", flags->qd, "a target (with --q0)");
+  sub->add_option("--holdout", flags->holdout, "random held-out scenarios for verification (default 4)");
+  sub->add_option("--torque-limit", flags->torque_limit, "largest commanded |u_j| on every scenario, L1,..,LN [Nm]");
+  sub->add_option("--trigger", flags->trigger, "trigger to tune: timer|velocity|either (default timer)");
+  sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
+  sub->add_option("--model", flags->model, "reduced|complete (default reduced)");
+  sub->add_option("--alpha", flags->alpha, "use this α (an upper bound) instead of computing a certified one");
+  sub->add_option("--surrogate", flags->surrogate, "stage 1 model: dwell|settle (default dwell)");
+  sub->add_option("--kp-range", flags->kp_range, "K_P/β range LO:HI [Nm/rad] (default 0.01 min K : 20 max K)");
+  sub->add_option("--kd-range", flags->kd_range, "K_D range LO:HI (default (0.01 : 100)·√(max K max B))");
+  sub->add_option("--period-range", flags->period_range, "timer period range LO:HI [s] (default 0.3:6)");
+  sub->add_option("--ramp-range", flags->ramp_range, "reference ramp range LO:HI [s] (default 0:3; 0:0 = steps)");
+  sub->add_option("--threshold-range", flags->threshold_range, "velocity threshold range [rad/s] (default 1e-3:1)");
+  sub->add_option("--min-dwell-range", flags->min_dwell_range, "minimum dwell range [s] (default 0.1:3)");
+  sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 1200)");
+  sub->add_option("--time-budget", flags->time_budget, "wall-time guard of stage 2 [s] (default 38)");
+  sub->add_option("--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
+  sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
+  sub->add_flag("--no-global", flags->no_global, "skip stage 2's global driver (CRS2)");
+  sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
+  addOutputFlags(sub, flags->output);
+  return [flags] { return run(*flags); };
+}});
+
+}  // namespace
+}  // namespace ejtune::cli

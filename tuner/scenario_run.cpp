@@ -1,0 +1,110 @@
+#include "analysis/simulation_result.hpp"
+#include "tuner/scenario_run.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "analysis/iterative_controller.hpp"
+#include "analysis/simulator.hpp"
+
+namespace ejtune {
+
+ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
+                            const Scenario& scenario, const RunSettings& settings) {
+  SimulationOptions options;
+  options.tolerance = settings.tolerance;
+  options.trigger = set.trigger;
+  options.torque_limit = settings.torque_limit;
+  options.absolute_tolerance = settings.absolute_tolerance;
+  options.relative_tolerance = settings.relative_tolerance;
+  options.cancel = settings.cancel;
+  const double window = settleWindow(set.trigger, true);
+  const Eigen::VectorXd x0 = plant.restingState(scenario.q0);
+
+  ScenarioOutcome outcome;
+  outcome.scenario = scenario;
+  double horizon = std::min(settings.max_horizon, std::max(settings.min_horizon, 3.0 * window));
+  long steps = 0;
+  for (;;) {
+    options.duration = horizon;
+    IterativeController controller(set.gains, scenario.qd, set.ramp);
+    const SimulationResult r = simulate(plant, controller, x0, scenario.qd, options);
+    steps += r.steps;
+    outcome.converged = r.converged;
+    outcome.diverged = r.diverged;
+    outcome.convergence_time = r.convergence_time;
+    outcome.divergence_time = r.divergence_time;
+    outcome.divergence_reason = r.divergence_reason;
+    outcome.updates = static_cast<int>(r.updates.size());
+    outcome.iterations = 0;
+    if (r.convergence_time) {
+      outcome.iterations = 1;
+      for (const auto& u : r.updates) outcome.iterations += u.time <= *r.convergence_time ? 1 : 0;
+    }
+    outcome.peak_torque = r.peak_torque;
+    outcome.peak_demanded_torque = r.peak_demanded_torque;
+    outcome.peak_deflection = r.peak_deflection;
+    outcome.final_error = r.final_error;
+    outcome.last_update_error = r.updates.empty() ? 0.0 : r.updates.back().error;
+    outcome.horizon = horizon;
+    const bool cancelled = settings.cancel && settings.cancel->load();
+    if (r.converged || r.diverged || cancelled || !settings.adaptive || horizon >= settings.max_horizon) break;
+    // Still within the band at the end but not yet for a whole window: just long enough to
+    // decide; else twice as long.
+    const double inf_error = (scenario.qd - r.final_q).cwiseAbs().maxCoeff();
+    const double next = inf_error <= settings.tolerance ? horizon + window : 2.0 * horizon;
+    horizon = std::min(settings.max_horizon, next);
+  }
+  outcome.steps = steps;
+  if (settings.torque_limit.size() == outcome.peak_demanded_torque.size())
+    outcome.within_torque_limit =
+        (outcome.peak_demanded_torque.array() <= settings.torque_limit.array() * (1.0 + 1e-9)).all();
+  return outcome;
+}
+
+nlohmann::json ScenarioOutcome::toJson() const {
+  auto optional = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+  nlohmann::json j = {{"q0", toJsonArray(scenario.q0)},
+                      {"qd", toJsonArray(scenario.qd)},
+                      {"origin", scenario.origin},
+                      {"held_out", held_out},
+                      {"converged", converged},
+                      {"convergence_time", optional(convergence_time)},
+                      {"iterations", iterations},
+                      {"updates", updates},
+                      {"diverged", diverged},
+                      {"peak_torque", toJsonArray(peak_torque)},
+                      {"peak_demanded_torque", toJsonArray(peak_demanded_torque)},
+                      {"within_torque_limit", within_torque_limit},
+                      {"peak_deflection", toJsonArray(peak_deflection)},
+                      {"final_error", final_error},
+                      {"horizon", horizon}};
+  if (diverged) {
+    j["divergence_time"] = optional(divergence_time);
+    j["divergence_reason"] = divergence_reason;
+  }
+  return j;
+}
+
+std::string ScenarioOutcome::briefReport() const {
+  std::ostringstream s;
+  auto vec = [&](const Eigen::VectorXd& v, int precision) {
+    std::ostringstream o;
+    o.precision(precision);
+    o << "[";
+    for (int i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
+    return o.str() + "]";
+  };
+  s << (held_out ? "held-out " : "") << "q0 " << vec(scenario.q0, 4) << " -> qd " << vec(scenario.qd, 4) << ": ";
+  if (diverged)
+    s << "diverged at t = " << divergence_time.value_or(horizon) << " s (" << divergence_reason << ")";
+  else if (converged)
+    s << "converged at t = " << *convergence_time << " s after " << iterations << " iterations";
+  else
+    s << "not converged within " << horizon << " s (final error " << final_error << " rad)";
+  s << "; peak torque " << vec(peak_demanded_torque, 4) << " Nm" << (within_torque_limit ? "" : " ABOVE THE LIMIT")
+    << ", peak deflection " << vec(peak_deflection, 3) << " rad";
+  return s.str();
+}
+
+}  // namespace ejtune

@@ -1,0 +1,57 @@
+// One gain set on one scenario in the full simulator, with a horizon long enough for "converged"
+// (SPEC §2: ‖q − q_d‖∞ ≤ tol held for max(2T, 2 s) past t_c) to be decided: the run is repeated
+// with a longer horizon while it has neither converged nor diverged, up to a cap.
+#pragma once
+
+#include <atomic>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "analysis/gain_set.hpp"
+#include "model/elastic_plant.hpp"
+#include "tuner/scenario_set.hpp"
+
+namespace ejtune {
+
+struct RunSettings {
+  double tolerance = 1e-3;          ///< convergence band on ‖q − q_d‖∞ [rad]
+  Eigen::VectorXd torque_limit;     ///< |u_j| ≤ L_j (empty: none); the motors saturate there
+  double min_horizon = 10.0;        ///< first horizon tried [s] (at least three settle windows)
+  double max_horizon = 240.0;       ///< longest horizon [s]; not converged by then = not converged
+  bool adaptive = true;             ///< lengthen the horizon until converged is decided
+  double absolute_tolerance = 1e-9; ///< integrator
+  double relative_tolerance = 1e-9; ///< integrator
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct ScenarioOutcome {
+  Scenario scenario;
+  bool held_out = false;                   ///< not seen by the tuner
+  bool converged = false;
+  bool diverged = false;
+  std::optional<double> convergence_time;  ///< t_c [s]
+  std::optional<double> divergence_time;
+  std::string divergence_reason;
+  int iterations = 0;       ///< iterations up to t_c, the one it converged in included
+  int updates = 0;          ///< updates over the whole horizon
+  Eigen::VectorXd peak_torque;            ///< max |u_j| applied
+  Eigen::VectorXd peak_demanded_torque;   ///< max |u_j| commanded (before saturation)
+  Eigen::VectorXd peak_deflection;        ///< max |θ_j − q_j|
+  bool within_torque_limit = true;        ///< commanded peak ≤ the limit (true when no limit)
+  double final_error = 0.0;               ///< ‖q_d − q‖₂ at the end
+  double last_update_error = 0.0;         ///< ‖q_d − q‖₂ just before the last update (0 if none)
+  double horizon = 0.0;                   ///< the horizon of the deciding run [s]
+  long steps = 0;                         ///< integrator steps, all runs of the scenario
+
+  nlohmann::json toJson() const;
+  std::string briefReport() const;
+};
+
+/// Runs `set` on `scenario` (initial state at rest at q0, θ0 = q0 + K⁻¹g(q0)). Thread-safe.
+ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
+                            const Scenario& scenario, const RunSettings& settings);
+
+}  // namespace ejtune

@@ -1,0 +1,146 @@
+#include "tuner/scenario_set.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "model/expression.hpp"
+#include "model/input_error.hpp"
+
+namespace ejtune {
+
+namespace {
+
+Eigen::VectorXd readVector(const YAML::Node& node, const std::string& path, const std::string& field, int n) {
+  const int line = node.Mark().line + 1;
+  if (!node.IsSequence() || static_cast<int>(node.size()) != n)
+    throw InputError(path, line, field, "must be a list of " + std::to_string(n) + " numbers");
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) {
+    try {
+      v[i] = evaluateExpression(node[i].Scalar());
+    } catch (const std::exception& e) {
+      throw InputError(path, node[i].Mark().line + 1, field + "[" + std::to_string(i) + "]",
+                       std::string("must be a number: ") + e.what());
+    }
+    if (!std::isfinite(v[i]))
+      throw InputError(path, node[i].Mark().line + 1, field + "[" + std::to_string(i) + "]", "must be finite");
+  }
+  return v;
+}
+
+// Uniform in [0, 1) from the top 53 bits: the same numbers on every platform, unlike
+// std::uniform_real_distribution, so a seed names the same scenarios everywhere.
+double unitDraw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+std::vector<Scenario> readScenarioFile(const std::string& path, int n) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(path, 0, "--scenarios", "cannot read the scenario file");
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, e.mark.line + 1, "", "YAML error: " + e.msg);
+  }
+  if (!root.IsSequence() || root.size() == 0)
+    throw InputError(path, root.Mark().line + 1, "", "a scenario file is a non-empty list of {q0, qd}");
+  std::vector<Scenario> scenarios;
+  for (std::size_t k = 0; k < root.size(); ++k) {
+    const YAML::Node entry = root[k];
+    const int line = entry.Mark().line + 1;
+    const std::string where = "[" + std::to_string(k) + "]";
+    if (!entry.IsMap()) throw InputError(path, line, where, "each scenario is a map {q0: [...], qd: [...]}");
+    for (const auto& item : entry) {
+      const std::string key = item.first.Scalar();
+      if (key != "q0" && key != "qd")
+        throw InputError(path, item.first.Mark().line + 1, where + "." + key, "unknown key (q0, qd expected)");
+    }
+    for (const char* key : {"q0", "qd"})
+      if (!entry[key]) throw InputError(path, line, where + "." + key, "is required");
+    scenarios.push_back({readVector(entry["q0"], path, where + ".q0", n),
+                         readVector(entry["qd"], path, where + ".qd", n),
+                         "file:" + std::to_string(line)});
+  }
+  return scenarios;
+}
+
+void writeScenarioFile(const std::string& path, const std::vector<Scenario>& scenarios) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginSeq;
+  auto vec = [&](const Eigen::VectorXd& v) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < v.size(); ++i) out << v[i];
+    out << YAML::EndSeq;
+  };
+  for (const Scenario& s : scenarios) {
+    out << YAML::BeginMap << YAML::Key << "q0" << YAML::Value;
+    vec(s.q0);
+    out << YAML::Key << "qd" << YAML::Value;
+    vec(s.qd);
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  std::ofstream file(path);
+  if (!file) throw InputError(path, 0, "--out", "cannot write the scenario file");
+  file << out.c_str() << "\n";
+}
+
+std::vector<Scenario> randomScenarios(const Arm& arm, int count, std::uint64_t seed) {
+  const int n = arm.dof();
+  Eigen::VectorXd lower = Eigen::VectorXd::Constant(n, -M_PI), upper = Eigen::VectorXd::Constant(n, M_PI);
+  if (arm.limits) lower = arm.limits->lower, upper = arm.limits->upper;
+  std::mt19937_64 rng(seed);
+  std::vector<Scenario> scenarios;
+  for (int k = 0; k < count; ++k) {
+    Scenario s;
+    s.q0.resize(n);
+    s.qd.resize(n);
+    for (int i = 0; i < n; ++i) s.q0[i] = lower[i] + (upper[i] - lower[i]) * unitDraw(rng);
+    for (int i = 0; i < n; ++i) s.qd[i] = lower[i] + (upper[i] - lower[i]) * unitDraw(rng);
+    s.origin = "random:" + std::to_string(seed) + "#" + std::to_string(k + 1);
+    scenarios.push_back(std::move(s));
+  }
+  return scenarios;
+}
+
+Scenario seedScenario() {
+  return {Eigen::Vector3d(-M_PI / 2, 0.0, 0.0), Eigen::Vector3d(M_PI / 4, 0.0, M_PI / 2), "seed"};
+}
+
+std::vector<Scenario> resolveScenarios(const ScenarioRequest& request, const Arm& arm) {
+  const int n = arm.dof();
+  if (request.q0.has_value() != request.qd.has_value())
+    throw InputError(request.q0 ? "--qd" : "--q0", 0, request.q0 ? "--qd" : "--q0",
+                     "--q0 and --qd go together (one scenario)");
+  if (!request.file.empty() && request.random)
+    throw InputError("--random", 0, "--random", "give either --scenarios FILE or --random N, not both");
+  if (request.random && *request.random < 0)
+    throw InputError("--random", 0, "--random", "must be a non-negative count");
+  std::vector<Scenario> set;
+  if (request.q0) set.push_back({*request.q0, *request.qd, "given"});
+  if (!request.file.empty()) {
+    for (auto& s : readScenarioFile(request.file, n)) set.push_back(std::move(s));
+  } else if (request.random) {
+    for (auto& s : randomScenarios(arm, *request.random, request.seed)) set.push_back(std::move(s));
+  } else if (set.empty()) {
+    if (n == 3)
+      set.push_back(seedScenario());
+    else
+      set = randomScenarios(arm, kDefaultRandomScenarios, request.seed);
+  }
+  if (set.empty()) throw InputError("--random", 0, "--random", "the scenario set is empty");
+  return set;
+}
+
+std::vector<Scenario> heldOutScenarios(const Arm& arm, int count, std::uint64_t tuning_seed) {
+  auto set = randomScenarios(arm, count, tuning_seed + 1);
+  for (auto& s : set) s.origin = "held-out:" + s.origin;
+  return set;
+}
+
+}  // namespace ejtune

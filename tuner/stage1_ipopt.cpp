@@ -1,0 +1,354 @@
+#include "tuner/stage1_ipopt.hpp"
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpTNLP.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "analysis/conditions.hpp"
+
+namespace ejtune {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+constexpr double kTieBreak = 1e-3;     // weight of ρ_formula next to ln t_pred
+constexpr double kKpMargin = 1e-3;     // (b): K_P ≥ α (1 + this)
+constexpr double kGammaMargin = 1e-4;  // (a): γ ≤ γ_max (1 − this)
+constexpr double kBetaMargin = 1e-4;   // (d): β ≤ β_max(γ) − this
+constexpr double kInf = 2e19;          // Ipopt's "no bound"
+
+// Layout of x.
+struct Layout {
+  int n;
+  int kp(int i) const { return i; }
+  int kd(int i) const { return n + i; }
+  int beta() const { return 2 * n; }
+  int gamma() const { return 2 * n + 1; }
+  int period() const { return 2 * n + 2; }
+  int ramp() const { return 2 * n + 3; }
+  int size() const { return 2 * n + 4; }
+};
+
+class Stage1Nlp final : public Ipopt::TNLP {
+ public:
+  Stage1Nlp(const Surrogate& surrogate, const Stage1Options& options, std::vector<double> start)
+      : surrogate_(surrogate), o_(options), L_{static_cast<int>(options.stiffness.size())},
+        start_(std::move(start)) {
+    const SearchBounds& b = o_.bounds;
+    const int n = L_.n;
+    lower_.assign(L_.size(), 0.0);
+    upper_.assign(L_.size(), 0.0);
+    for (int i = 0; i < n; ++i) {
+      lower_[L_.kd(i)] = std::log(b.kd->lower);
+      upper_[L_.kd(i)] = std::log(b.kd->upper);
+    }
+    if (o_.strict) {
+      const double gamma_max = gammaMax(o_.stiffness, o_.alpha);
+      const double beta_max = betaMax(gamma_max * (1.0 - kGammaMargin));
+      lower_[L_.beta()] = std::log(1e-6);
+      upper_[L_.beta()] = std::log(beta_max);
+      lower_[L_.gamma()] = 2.0 + 1e-6;
+      upper_[L_.gamma()] = gamma_max * (1.0 - kGammaMargin);
+      for (int i = 0; i < n; ++i) {
+        lower_[L_.kp(i)] = std::log(o_.alpha * (1.0 + kKpMargin));
+        upper_[L_.kp(i)] = std::log(b.kp_over_beta->upper * beta_max);
+      }
+    } else {  // β = 1 and γ unused: x holds ln K_P' directly
+      lower_[L_.beta()] = upper_[L_.beta()] = 0.0;
+      lower_[L_.gamma()] = upper_[L_.gamma()] = 3.0;
+      for (int i = 0; i < n; ++i) {
+        lower_[L_.kp(i)] = std::log(b.kp_over_beta->lower);
+        upper_[L_.kp(i)] = std::log(b.kp_over_beta->upper);
+      }
+    }
+    if (surrogate_.kind() == SurrogateKind::dwell) {
+      lower_[L_.period()] = std::log(b.period.lower);
+      upper_[L_.period()] = std::log(b.period.upper);
+    } else {  // the settle model sets T itself
+      lower_[L_.period()] = upper_[L_.period()] = start_[L_.period()];
+    }
+    lower_[L_.ramp()] = b.ramp.lower;
+    upper_[L_.ramp()] = o_.with_ramp ? b.ramp.upper : b.ramp.lower;
+    for (int k = 0; k < L_.size(); ++k) start_[k] = std::clamp(start_[k], lower_[k], upper_[k]);
+  }
+
+  int constraints() const { return (o_.strict ? 4 : 0) + L_.n; }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+    n = L_.size();
+    m = constraints();
+    nnz_jac_g = n * m;
+    nnz_h_lag = 0;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+    for (int k = 0; k < n; ++k) x_l[k] = lower_[k], x_u[k] = upper_[k];
+    int row = 0;
+    if (o_.strict) {
+      // Relative margins of (a)–(d) (analysis/conditions), each ≥ a small positive number.
+      g_l[row] = kGammaMargin, g_u[row++] = kInf;
+      g_l[row] = kKpMargin, g_u[row++] = kInf;
+      g_l[row] = 1e-6, g_u[row++] = kInf;
+      g_l[row] = kBetaMargin, g_u[row++] = kInf;
+    }
+    for (int i = 0; i < L_.n; ++i) {  // ln K_P' = ln K_P − ln β within the K_P' range
+      g_l[row] = std::log(o_.bounds.kp_over_beta->lower);
+      g_u[row++] = std::log(o_.bounds.kp_over_beta->upper);
+    }
+    return row == m;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    if (init_x) std::copy(start_.begin(), start_.end(), x);
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& value) override {
+    value = objective(x);
+    return std::isfinite(value);
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    std::vector<double> y(x, x + n);
+    for (int k = 0; k < n; ++k) {
+      grad[k] = 0.0;
+      if (lower_[k] == upper_[k]) continue;
+      const double h = 1e-6 * std::max(1.0, std::abs(y[k]));
+      y[k] = x[k] + h;
+      const double plus = objective(y.data());
+      y[k] = x[k] - h;
+      const double minus = objective(y.data());
+      y[k] = x[k];
+      grad[k] = (plus - minus) / (2.0 * h);
+    }
+    return true;
+  }
+
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    constraintValues(x, g);
+    return true;
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* rows, Index* cols, Number* values) override {
+    if (values == nullptr) {
+      for (int r = 0, e = 0; r < m; ++r)
+        for (int c = 0; c < n; ++c, ++e) rows[e] = r, cols[e] = c;
+      return true;
+    }
+    std::vector<double> y(x, x + n), plus(m), minus(m);
+    for (int c = 0; c < n; ++c) {
+      const double h = 1e-7 * std::max(1.0, std::abs(y[c]));
+      y[c] = x[c] + h;
+      constraintValues(y.data(), plus.data());
+      y[c] = x[c] - h;
+      constraintValues(y.data(), minus.data());
+      y[c] = x[c];
+      for (int r = 0; r < m; ++r) values[r * n + c] = (plus[r] - minus[r]) / (2.0 * h);
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*, const Number*,
+                         Index m, const Number* g, const Number*, Number value, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    x_final_.assign(x, x + n);
+    value_ = value;
+    std::vector<double> gl(m), gu(m), gv(m);
+    get_bounds_info(n, lower_.data(), upper_.data(), m, gl.data(), gu.data());
+    constraintValues(x, gv.data());
+    feasible_ = true;
+    for (int r = 0; r < m; ++r) feasible_ = feasible_ && gv[r] >= gl[r] - 1e-9 && gv[r] <= gu[r] + 1e-9;
+    for (int k = 0; k < n; ++k) feasible_ = feasible_ && x[k] >= lower_[k] - 1e-12 && x[k] <= upper_[k] + 1e-12;
+  }
+
+  SurrogateGains gainsAt(const double* x) const {
+    const int n = L_.n;
+    SurrogateGains g;
+    g.kp_over_beta.resize(n);
+    g.kd.resize(n);
+    const double beta = std::exp(x[L_.beta()]);
+    for (int i = 0; i < n; ++i) {
+      g.kp_over_beta[i] = std::exp(x[L_.kp(i)]) / beta;
+      g.kd[i] = std::exp(x[L_.kd(i)]);
+    }
+    g.period = std::exp(x[L_.period()]);
+    g.ramp = x[L_.ramp()];
+    return g;
+  }
+
+  double objective(const double* x) {
+    ++evaluations_;
+    double value = std::log(surrogate_.objective(gainsAt(x)));
+    if (o_.strict) value += kTieBreak * std::min(10.0, rhoBoundFormula(x[L_.gamma()], std::exp(x[L_.beta()])));
+    return value;
+  }
+
+  void constraintValues(const double* x, double* g) const {
+    int row = 0;
+    const int n = L_.n;
+    if (o_.strict) {
+      Eigen::VectorXd kp(n);
+      for (int i = 0; i < n; ++i) kp[i] = std::exp(x[L_.kp(i)]);
+      const ConditionMargins margin =
+          conditionMargins(o_.stiffness, kp, std::exp(x[L_.beta()]), x[L_.gamma()], o_.alpha);
+      g[row++] = margin.a / o_.stiffness.minCoeff();
+      g[row++] = margin.b / o_.alpha;
+      g[row++] = margin.c;
+      g[row++] = margin.d;
+    }
+    for (int i = 0; i < n; ++i) g[row++] = x[L_.kp(i)] - x[L_.beta()];
+  }
+
+  const Layout& layout() const { return L_; }
+  Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
+  std::vector<double> x_final_;
+  double value_ = 0.0;
+  bool feasible_ = false;
+  long evaluations_ = 0;
+
+ private:
+  const Surrogate& surrogate_;
+  const Stage1Options& o_;
+  Layout L_;
+  std::vector<double> start_, lower_, upper_;
+};
+
+std::string statusName(Ipopt::SolverReturn s) {
+  switch (s) {
+    case Ipopt::SUCCESS: return "success";
+    case Ipopt::MAXITER_EXCEEDED: return "maximum iterations";
+    case Ipopt::CPUTIME_EXCEEDED: return "time limit";
+    case Ipopt::STOP_AT_TINY_STEP: return "tiny step";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "acceptable point";
+    case Ipopt::LOCAL_INFEASIBILITY: return "locally infeasible";
+    case Ipopt::RESTORATION_FAILURE: return "restoration failure";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "error in step computation";
+    default: return "status " + std::to_string(static_cast<int>(s));
+  }
+}
+
+// Start points: a coarse grid K_P' = c K, K_D = ζ · 2√(K_P' B) (ζ: damping of the motor loop
+// alone), T, S; the `count` best by the surrogate.
+std::vector<std::vector<double>> startPoints(const Surrogate& surrogate, const Stage1Options& o,
+                                             int count, long& evaluations) {
+  const int n = static_cast<int>(o.stiffness.size());
+  const Layout L{n};
+  const SearchBounds& b = o.bounds;
+  const double gamma0 = o.strict ? gammaMax(o.stiffness, o.alpha) * (1.0 - 1e-2) : 3.0;
+  std::vector<std::pair<double, std::vector<double>>> ranked;
+  for (double c : {0.1, 0.3, 1.0, 3.0})
+    for (double zeta : {0.5, 1.0, 2.0})
+      for (double period : {0.7, 1.5, 3.0})
+        for (double ramp : {0.0, 1.0}) {
+          if (!o.with_ramp && ramp > 0.0) continue;
+          SurrogateGains g;
+          g.kp_over_beta = (c * o.stiffness).cwiseMax(b.kp_over_beta->lower).cwiseMin(b.kp_over_beta->upper);
+          if (o.strict)  // (b) and (d) together need K_P' > α/β_max
+            g.kp_over_beta = g.kp_over_beta.cwiseMax(o.alpha * 1.01 / (0.98 * betaMax(gamma0)));
+          g.kd = (2.0 * zeta * (g.kp_over_beta.cwiseProduct(o.rotor_inertia)).cwiseSqrt())
+                     .cwiseMax(b.kd->lower).cwiseMin(b.kd->upper);
+          g.period = std::clamp(period, b.period.lower, b.period.upper);
+          g.ramp = std::clamp(ramp, b.ramp.lower, b.ramp.upper);
+          if (surrogate.kind() == SurrogateKind::settle) g.period = surrogate.settlePeriod(g);
+          ++evaluations;
+          const double value = surrogate.objective(g);
+          std::vector<double> x(L.size());
+          const double beta = o.strict ? o.alpha * 1.01 / g.kp_over_beta.minCoeff() : 1.0;
+          for (int i = 0; i < n; ++i) {
+            x[L.kp(i)] = std::log(beta * g.kp_over_beta[i]);
+            x[L.kd(i)] = std::log(g.kd[i]);
+          }
+          x[L.beta()] = std::log(beta);
+          x[L.gamma()] = gamma0;
+          x[L.period()] = std::log(g.period);
+          x[L.ramp()] = g.ramp;
+          ranked.emplace_back(value, std::move(x));
+        }
+  std::stable_sort(ranked.begin(), ranked.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  std::vector<std::vector<double>> starts;
+  for (auto& [value, x] : ranked) {
+    // Distinct starts: skip one within a small distance of a chosen one.
+    bool near = false;
+    for (const auto& s : starts) {
+      double d = 0.0;
+      for (std::size_t k = 0; k < x.size(); ++k) d = std::max(d, std::abs(s[k] - x[k]));
+      near = near || d < 0.3;
+    }
+    if (!near) starts.push_back(x);
+    if (static_cast<int>(starts.size()) >= count) break;
+  }
+  return starts;
+}
+
+}  // namespace
+
+nlohmann::json Stage1Result::toJson() const {
+  return {{"method", "Ipopt (interior point, limited-memory Hessian, central-difference gradients)"},
+          {"found", found},
+          {"predicted_time", predicted_time},
+          {"runs", runs},
+          {"evaluations", evaluations},
+          {"statuses", statuses},
+          {"seconds", seconds}};
+}
+
+Stage1Result runStage1(const Surrogate& surrogate, const Stage1Options& options) {
+  const auto start = std::chrono::steady_clock::now();
+  Stage1Result result;
+  const int n = static_cast<int>(options.stiffness.size());
+  const Layout L{n};
+  auto starts = startPoints(surrogate, options, std::max(1, options.starts), result.evaluations);
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& x0 : starts) {
+    Ipopt::SmartPtr<Stage1Nlp> nlp = new Stage1Nlp(surrogate, options, x0);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    // Nothing may reach stdout (SPEC §8): Debian's Ipopt 3.11 prints its banner unless sb = yes.
+    app->Options()->SetStringValue("sb", "yes");
+    app->Options()->SetIntegerValue("print_level", 0);
+    app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+    app->Options()->SetStringValue("mu_strategy", "adaptive");
+    app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+    app->Options()->SetNumericValue("tol", 1e-6);
+    app->Options()->SetNumericValue("acceptable_tol", 1e-4);
+    app->Options()->SetNumericValue("max_cpu_time", std::max(0.1, options.max_seconds / starts.size()));
+    if (app->Initialize() != Ipopt::Solve_Succeeded) {
+      result.statuses.push_back("initialization failed");
+      continue;
+    }
+    app->OptimizeTNLP(nlp);
+    ++result.runs;
+    result.evaluations += nlp->evaluations_;
+    result.statuses.push_back(statusName(nlp->status_));
+    if (nlp->x_final_.empty()) continue;
+    const double value = nlp->objective(nlp->x_final_.data());
+    if (options.progress)
+      std::cerr << "tune: stage 1 run " << result.runs << ": " << statusName(nlp->status_) << ", predicted "
+                << std::exp(value) << " s" << (nlp->feasible_ ? "" : " (infeasible end point)") << "\n";
+    if (!nlp->feasible_ || !(value < best)) continue;
+    best = value;
+    result.found = true;
+    const SurrogateGains g = nlp->gainsAt(nlp->x_final_.data());
+    result.candidate.kp_over_beta = g.kp_over_beta;
+    result.candidate.kd = g.kd;
+    result.candidate.trigger.kind = UpdateTrigger::Kind::timer;
+    result.candidate.trigger.period =
+        surrogate.kind() == SurrogateKind::settle ? surrogate.settlePeriod(g) : g.period;
+    result.candidate.ramp = g.ramp;
+    result.beta = std::exp(nlp->x_final_[L.beta()]);
+    result.gamma = nlp->x_final_[L.gamma()];
+    result.predicted_time = surrogate.objective(g);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace ejtune

@@ -1,0 +1,73 @@
+// Stage 2 of tuning (SPEC §5): NLopt, derivative-free, on the simulated worst-case convergence
+// time over the tuning scenarios (the full simulator, scenarios in parallel on a ThreadPool).
+// Two drivers run side by side, each with its own NLopt object and incumbent (so each is
+// deterministic for a given evaluation budget):
+//   local:  Subplex (LN_SBPLX) from stage 1's point — Subplex only compares values, which suits
+//           an objective with jumps (an update more or less, an overshoot touching the band);
+//   global: CRS2 with local mutation (GN_CRS2_LM) over the whole box, for where the surrogate
+//           misleads, then Subplex from its best.
+// Variables: ln K_P' (N), ln K_D (N), ln T (timer, either), S (when the ramp range is open),
+// ln thr and the minimum dwell (velocity, either).
+// The score of a candidate: the worst t_c when every scenario converges; otherwise the horizon
+// plus a term that grows with the remaining error, so that the search still sees a slope; a
+// commanded torque above the limit adds a penalty larger than any feasible score.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tuner/scenario_run.hpp"
+#include "tuner/search_space.hpp"
+#include "tuner/thread_pool.hpp"
+
+namespace ejtune {
+
+struct Stage2Options {
+  SearchBounds bounds;                 ///< resolved (strict mode: K_P' lower bound already raised)
+  UpdateTrigger::Kind trigger = UpdateTrigger::Kind::timer;
+  RunSettings run;                     ///< tolerance, torque limit, integrator; max_horizon caps a run
+  long evaluations = 1200;             ///< per driver (the main, reproducible budget)
+  double max_seconds = 40.0;           ///< wall-time guard over both drivers
+  bool global = true;                  ///< run the global driver beside the local one
+  bool progress = false;
+};
+
+/// The simulated score of one candidate (see the header comment).
+struct Stage2Score {
+  double value = 0.0;
+  bool converged = false;              ///< every tuning scenario converged
+  bool within_limit = true;            ///< every commanded peak within the torque limit
+  std::optional<double> worst_time;    ///< when converged
+  double horizon = 0.0;
+};
+
+struct Stage2Driver {
+  std::string algorithm;
+  long evaluations = 0;
+  double best = 0.0;
+  std::string stop;
+  double seconds = 0.0;
+  nlohmann::json toJson() const;
+};
+
+struct Stage2Result {
+  Candidate best;
+  Stage2Score score;
+  double start_ramp = 0.0;             ///< the ramp chosen by the scan before the drivers
+  std::vector<Stage2Driver> drivers;
+  long evaluations = 0;                ///< simulated candidates, all drivers and the ramp scan
+  double seconds = 0.0;
+  nlohmann::json toJson() const;
+};
+
+/// Scores one candidate on the scenarios (fixed horizon, or adaptive up to run.max_horizon).
+Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
+                           const Candidate& candidate, const RunSettings& run, double horizon,
+                           bool adaptive, ThreadPool& pool);
+
+Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
+                       const Candidate& start, const Stage2Options& options, ThreadPool& pool);
+
+}  // namespace ejtune

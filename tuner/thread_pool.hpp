@@ -1,0 +1,44 @@
+// A small fixed pool of worker threads for the tuner's simulations: each scenario run is one
+// task (the plant and arm are const and shared, every run builds its own controller). Callers
+// that wait on their tasks are not workers, so several optimizer drivers can share one pool
+// without deadlock.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace ejtune {
+
+class ThreadPool {
+ public:
+  /// `threads` workers; 0 means std::thread::hardware_concurrency() (at least 1).
+  explicit ThreadPool(unsigned threads = 0);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  unsigned size() const { return static_cast<unsigned>(workers_.size()); }
+
+  /// Queues a task; the future reports its completion (and rethrows what it threw).
+  std::future<void> submit(std::function<void()> task);
+
+  /// Runs body(0..count−1) on the pool and waits for all of them; rethrows the first exception.
+  void parallelFor(std::size_t count, const std::function<void(std::size_t)>& body);
+
+ private:
+  void work();
+
+  std::vector<std::thread> workers_;
+  std::deque<std::packaged_task<void()>> queue_;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  bool stopping_ = false;
+};
+
+}  // namespace ejtune

@@ -1,0 +1,266 @@
+#include "tuner/tuner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "analysis/simulation_result.hpp"
+
+namespace ejtune {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Most scenarios stage 1 evaluates; the worst ones at the start grid's best point are kept.
+constexpr std::size_t kSurrogateScenarios = 8;
+
+std::string vectorText(const Eigen::VectorXd& v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << "[";
+  for (int i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
+  return s.str() + "]";
+}
+
+// A start for stage 2 when stage 1 found nothing: the middle of the motor-loop scales.
+Candidate fallbackCandidate(const Arm& arm, const SearchBounds& b) {
+  Candidate c;
+  c.kp_over_beta = arm.drives.stiffness.cwiseMax(b.kp_over_beta->lower).cwiseMin(b.kp_over_beta->upper);
+  c.kd = (2.0 * c.kp_over_beta.cwiseProduct(arm.drives.rotor_inertia).cwiseSqrt())
+             .cwiseMax(b.kd->lower).cwiseMin(b.kd->upper);
+  c.trigger.period = std::clamp(1.5, b.period.lower, b.period.upper);
+  c.ramp = b.ramp.lower;
+  return c;
+}
+
+}  // namespace
+
+std::string toString(TuneMode mode) { return mode == TuneMode::strict ? "strict" : "relaxed"; }
+
+nlohmann::json gainsJson(const GainSet& set) {
+  const bool velocity = set.trigger.kind != UpdateTrigger::Kind::timer;
+  return {{"kp", toJsonArray(set.gains.kp)},
+          {"kd", toJsonArray(set.gains.kd)},
+          {"beta", set.gains.beta},
+          {"gamma", set.gamma ? nlohmann::json(*set.gamma) : nlohmann::json()},
+          {"trigger", toString(set.trigger.kind)},
+          {"period", set.trigger.hasTimer() ? nlohmann::json(set.trigger.period) : nlohmann::json()},
+          {"threshold", velocity ? nlohmann::json(set.trigger.threshold) : nlohmann::json()},
+          {"min_dwell", velocity ? nlohmann::json(set.trigger.min_dwell) : nlohmann::json()},
+          {"ramp", set.ramp}};
+}
+
+TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
+                const std::vector<Scenario>& held_out, const TuneOptions& options) {
+  const auto t0 = Clock::now();
+  auto say = [&](const std::string& line) {
+    if (options.progress) std::cerr << "tune: " << line << "\n";
+  };
+  auto finish = [&](TuneResult& r) {
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  };
+  TuneResult result;
+  result.mode = options.mode;
+  const bool strict = options.mode == TuneMode::strict;
+  const Eigen::VectorXd& K = arm.drives.stiffness;
+
+  // α: the upper value of the bracket is what the conditions need.
+  if (options.alpha) {
+    result.alpha = *options.alpha;
+    say("α = " + std::to_string(result.alpha) + " (given)");
+  } else {
+    AlphaOptions alpha_options = options.alpha_options;
+    alpha_options.progress = options.progress;
+    result.alpha_result = computeAlpha(arm, alpha_options);
+    result.alpha = result.alpha_result->upper;
+    say("α ∈ [" + std::to_string(result.alpha_result->lower) + ", " + std::to_string(result.alpha_result->upper) +
+        "]" + (result.alpha_result->certified ? " (certified)" : " (not certified)"));
+    if (!result.alpha_result->certified || !std::isfinite(result.alpha)) {
+      if (strict) {
+        result.feasible = false;
+        result.reason = "α has no certified upper bound (" + result.alpha_result->stop_reason +
+                        "), so (a) and (b) cannot be imposed; give --alpha or use --mode relaxed";
+        return finish(result);
+      }
+      result.alpha = result.alpha_result->lower;
+      result.warnings.push_back("α is not certified: the conditions use its lower bound " +
+                                std::to_string(result.alpha));
+    }
+  }
+
+  // Strict: K alone decides whether any γ, β exist (SPEC §4).
+  const ConditionsResult for_k =
+      checkConditions(K, {Eigen::VectorXd::Constant(K.size(), 2.0 * result.alpha), K, 0.1}, result.alpha);
+  SearchBounds bounds = resolveBounds(options.bounds, K, arm.drives.rotor_inertia);
+  if (!options.tune_ramp) bounds.ramp.upper = bounds.ramp.lower;
+  if (strict) {
+    if (!for_k.feasible) {
+      result.feasible = false;
+      result.reason = for_k.why;
+      return finish(result);
+    }
+    // (b) K_P > α and (d) β < β_max(γ) together: K_P/β > α/β_max(γ), with margins.
+    const double floor = result.alpha * (1.0 + options.kp_margin) /
+                         (for_k.beta_max_at_gamma * (1.0 - options.kp_margin));
+    bounds.kp_over_beta->lower = std::max(bounds.kp_over_beta->lower, floor);
+    if (bounds.kp_over_beta->lower > bounds.kp_over_beta->upper) {
+      result.feasible = false;
+      result.reason = "(b) and (d) need K_P/β > α/β_max = " + std::to_string(floor) +
+                      ", above the K_P/β range's upper end " + std::to_string(bounds.kp_over_beta->upper);
+      return finish(result);
+    }
+  }
+
+  const ElasticJointPlant plant(arm, options.model);
+  ThreadPool pool(options.threads);
+  say(std::to_string(scenarios.size()) + " tuning scenarios, " + std::to_string(held_out.size()) +
+      " held out, " + std::to_string(pool.size()) + " threads, mode " + toString(options.mode));
+
+  // Stage 1.
+  Surrogate surrogate(plant, scenarios, options.tolerance, options.surrogate, {});
+  Stage1Options s1;
+  s1.strict = strict;
+  s1.alpha = result.alpha;
+  s1.stiffness = K;
+  s1.rotor_inertia = arm.drives.rotor_inertia;
+  s1.bounds = bounds;
+  s1.with_ramp = bounds.ramp.upper > bounds.ramp.lower;
+  s1.starts = options.stage1_starts;
+  s1.max_seconds = options.stage1_seconds;
+  s1.progress = options.progress;
+  {
+    const Candidate probe = fallbackCandidate(arm, bounds);
+    surrogate.keepWorst({probe.kp_over_beta, probe.kd, probe.trigger.period, probe.ramp}, kSurrogateScenarios);
+  }
+  result.stage1 = runStage1(surrogate, s1);
+  Candidate start = result.stage1->found ? result.stage1->candidate : fallbackCandidate(arm, bounds);
+  start.trigger.kind = options.trigger;
+  say("stage 1 (Ipopt): predicted " + std::to_string(result.stage1->predicted_time) + " s with K_P/β " +
+      vectorText(start.kp_over_beta) + ", K_D " + vectorText(start.kd) + ", T " +
+      std::to_string(start.trigger.period) + " s, ramp " + std::to_string(start.ramp) + " s");
+
+  // Stage 2.
+  Stage2Options s2;
+  s2.bounds = bounds;
+  s2.trigger = options.trigger;
+  s2.run.tolerance = options.tolerance;
+  s2.run.torque_limit = options.torque_limit;
+  s2.run.max_horizon = std::min(options.max_horizon, options.stage2_max_horizon);
+  s2.evaluations = options.stage2_evaluations;
+  s2.max_seconds = options.stage2_seconds;
+  s2.global = options.global;
+  s2.progress = options.progress;
+  result.stage2 = runStage2(plant, scenarios, start, s2, pool);
+  const Candidate& best = result.stage2->best;
+
+  // β, γ: the smallest β for which (b) holds, the best γ for K (analysis/conditions).
+  result.gains = splitGains(best, result.alpha, options.kp_margin);
+  result.conditions = checkConditions(K, result.gains.gains, result.alpha);
+  result.gains.gamma = result.conditions->gamma;
+  result.predicted = surrogate.predict(result.gains);
+  say("stage 2 (NLopt): worst simulated " +
+      (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
+      " after " + std::to_string(result.stage2->evaluations) + " candidates");
+
+  // Stage 3.
+  VerificationOptions v;
+  v.run.tolerance = options.tolerance;
+  v.run.torque_limit = options.torque_limit;
+  v.run.max_horizon = options.max_horizon;
+  v.progress = options.progress;
+  result.verification = verifyGains(plant, result.gains, scenarios, held_out, v, pool);
+  say(result.verification->briefReport());
+
+  const VerificationSummary tuning = result.verification->tuning(), held = result.verification->heldOut();
+  if (strict && !result.conditions->all_hold) {  // cannot happen by construction; never hide it
+    result.feasible = false;
+    result.reason = "the tuned gains violate the conditions: " + result.conditions->briefReport();
+  }
+  if (strict && tuning.within_torque_limit < tuning.scenarios) {
+    result.feasible = false;
+    result.reason = "no gains satisfying (a)–(d) were found that keep the commanded torque within the limit " +
+                    vectorText(options.torque_limit) + " on every tuning scenario";
+  }
+  if (strict && result.feasible && !tuning.allConverged()) {
+    result.feasible = false;
+    result.reason = "no gains satisfying (a)–(d) were found that converge on every tuning scenario (" +
+                    std::to_string(tuning.converged) + "/" + std::to_string(tuning.scenarios) + ")";
+  }
+  if (!strict && !result.conditions->all_hold)
+    result.warnings.push_back("relaxed: the sufficient conditions do not hold (" + result.conditions->briefReport() +
+                              "); convergence rests on the simulations alone");
+  if (!tuning.allConverged())
+    result.warnings.push_back(std::to_string(tuning.scenarios - tuning.converged) + " of " +
+                              std::to_string(tuning.scenarios) + " tuning scenarios did not converge");
+  if (tuning.within_torque_limit < tuning.scenarios)
+    result.warnings.push_back(std::to_string(tuning.scenarios - tuning.within_torque_limit) + " of " +
+                              std::to_string(tuning.scenarios) +
+                              " tuning scenarios command more torque than the limit");
+  if (held.scenarios && !held.allConverged())
+    result.warnings.push_back(std::to_string(held.scenarios - held.converged) + " of " +
+                              std::to_string(held.scenarios) + " held-out scenarios did not converge");
+  if (held.scenarios && held.within_torque_limit < held.scenarios)
+    result.warnings.push_back(std::to_string(held.scenarios - held.within_torque_limit) + " of " +
+                              std::to_string(held.scenarios) +
+                              " held-out scenarios command more torque than the limit");
+  return finish(result);
+}
+
+nlohmann::json TuneResult::toJson() const {
+  nlohmann::json j;
+  j["mode"] = toString(mode);
+  j["feasible"] = feasible;
+  j["reason"] = feasible ? nlohmann::json() : nlohmann::json(reason);
+  if (feasible || verification) j["gains"] = gainsJson(gains);
+  j["alpha"] = alpha;
+  if (alpha_result) j["alpha_bracket"] = alpha_result->toJson();
+  j["conditions"] = conditions ? conditions->toJson() : nlohmann::json();
+  j["predicted"] = predicted ? predicted->toJson() : nlohmann::json();
+  j["verification"] = verification ? verification->toJson() : nlohmann::json();
+  j["stages"] = {{"ipopt", stage1 ? stage1->toJson() : nlohmann::json()},
+                 {"nlopt", stage2 ? stage2->toJson() : nlohmann::json()}};
+  j["warnings"] = warnings;
+  j["seconds"] = seconds;
+  return j;
+}
+
+std::string TuneResult::briefReport() const {
+  std::ostringstream s;
+  s << "tune (" << toString(mode) << "): ";
+  if (!feasible) {
+    s << "no solution: " << reason;
+    return s.str();
+  }
+  s << "K_P " << vectorText(gains.gains.kp) << ", K_D " << vectorText(gains.gains.kd) << ", β " << gains.gains.beta
+    << ", γ " << gains.gamma.value_or(0.0) << ", " << toString(gains.trigger.kind);
+  if (gains.trigger.hasTimer()) s << " T " << gains.trigger.period << " s";
+  if (gains.trigger.kind != UpdateTrigger::Kind::timer)
+    s << " thr " << gains.trigger.threshold << " min dwell " << gains.trigger.min_dwell << " s";
+  s << ", ramp " << gains.ramp << " s";
+  if (verification) s << "\n" << verification->briefReport();
+  for (const auto& w : warnings) s << "\nWARNING: " << w;
+  return s.str();
+}
+
+std::string TuneResult::fullReport() const {
+  std::ostringstream s;
+  s << briefReport() << "\n";
+  s << "α = " << alpha << "\n";
+  if (conditions) s << conditions->fullReport() << "\n";
+  if (predicted) s << predicted->briefReport() << "\n";
+  if (stage1) s << "stage 1 (Ipopt): " << stage1->runs << " runs, " << stage1->evaluations << " surrogate evaluations, "
+                << stage1->seconds << " s, predicted " << stage1->predicted_time << " s\n";
+  if (stage2) {
+    s << "stage 2 (NLopt): " << stage2->evaluations << " simulated candidates, " << stage2->seconds << " s\n";
+    for (const auto& d : stage2->drivers)
+      s << "  " << d.algorithm << ": " << d.evaluations << " evaluations, best " << d.best << ", stopped: " << d.stop << "\n";
+  }
+  if (verification) s << verification->fullReport() << "\n";
+  s << "(" << seconds << " s)";
+  return s.str();
+}
+
+}  // namespace ejtune

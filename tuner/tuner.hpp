@@ -1,0 +1,84 @@
+// Gain tuning (SPEC §5): given an arm, its stiffness and a scenario set, the K_P, K_D, β, γ,
+// update trigger and reference ramp that minimize the worst-case convergence time, subject to
+// a torque limit on every scenario and, in strict mode, to the sufficient conditions (a)–(d)
+// with the certified upper value of α.
+//   stage 1: Ipopt on a smooth surrogate of the convergence time (stage1_ipopt.hpp);
+//   stage 2: NLopt, derivative-free, on the simulated worst case (stage2_nlopt.hpp);
+//   stage 3: verification in the full simulator on the tuning scenarios and on held-out ones.
+#pragma once
+
+#include <atomic>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/alpha.hpp"
+#include "analysis/conditions.hpp"
+#include "analysis/gain_set.hpp"
+#include "model/arm.hpp"
+#include "model/elastic_plant.hpp"
+#include "tuner/scenario_set.hpp"
+#include "tuner/search_space.hpp"
+#include "tuner/stage1_ipopt.hpp"
+#include "tuner/stage2_nlopt.hpp"
+#include "tuner/surrogate.hpp"
+#include "tuner/verification.hpp"
+
+namespace ejtune {
+
+enum class TuneMode { strict, relaxed };
+std::string toString(TuneMode mode);
+
+struct TuneOptions {
+  TuneMode mode = TuneMode::strict;       ///< strict: (a)–(d) imposed; relaxed: reported only
+  UpdateTrigger::Kind trigger = UpdateTrigger::Kind::timer;  ///< the trigger kind to tune
+  SurrogateKind surrogate = SurrogateKind::dwell;            ///< stage 1's model
+  DriveModel model = DriveModel::reduced;
+  double tolerance = 1e-3;                ///< convergence band [rad]
+  Eigen::VectorXd torque_limit;           ///< per joint [Nm]; empty: none
+  std::optional<double> alpha;            ///< α to use (an upper bound); else computed, certified
+  AlphaOptions alpha_options;             ///< when computed
+  SearchBounds bounds;                    ///< defaults from K and B (search_space.hpp)
+  bool tune_ramp = true;                  ///< the ramp is a variable (else fixed at bounds.ramp.lower)
+  double kp_margin = 1e-3;                ///< strict: K_P ≥ α (1 + this) and β ≤ β_max (1 − this)
+  int stage1_starts = 4;
+  double stage1_seconds = 6.0;            ///< Ipopt CPU budget, all starts
+  long stage2_evaluations = 1200;         ///< per NLopt driver
+  double stage2_seconds = 38.0;           ///< wall-time guard of stage 2
+  double stage2_max_horizon = 60.0;       ///< longest simulated horizon inside stage 2 [s]
+  bool global = true;                     ///< stage 2's global driver
+  double max_horizon = 240.0;             ///< verification: longest horizon per scenario [s]
+  unsigned threads = 0;                   ///< simulation threads (0: all cores)
+  bool progress = false;                  ///< progress lines on stderr
+};
+
+struct TuneResult {
+  TuneMode mode = TuneMode::strict;
+  bool feasible = true;                   ///< false: strict and no admissible gains (see reason)
+  std::string reason;                     ///< why not feasible
+  GainSet gains;                          ///< the tuned set (γ included)
+  double alpha = 0.0;                     ///< α used by the conditions (upper value of the bracket)
+  std::optional<AlphaResult> alpha_result;  ///< when computed here
+  std::optional<ConditionsResult> conditions;
+  std::optional<Prediction> predicted;
+  std::optional<Stage1Result> stage1;
+  std::optional<Stage2Result> stage2;
+  std::optional<VerificationResult> verification;
+  std::vector<std::string> warnings;      ///< everything a user must not miss (relaxed mode: failures)
+  double seconds = 0.0;
+
+  /// SPEC §8: {"gains", "mode", "conditions", "predicted", "verification", + extras}.
+  nlohmann::json toJson() const;
+  std::string briefReport() const;
+  std::string fullReport() const;
+};
+
+/// The "gains" object of SPEC §8 for a gain set.
+nlohmann::json gainsJson(const GainSet& set);
+
+/// Tunes. Never throws for an infeasible strict problem: the result says so (feasible = false).
+TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
+                const std::vector<Scenario>& held_out, const TuneOptions& options);
+
+}  // namespace ejtune
