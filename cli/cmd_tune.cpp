@@ -64,8 +64,8 @@ int run(const TuneFlags& f) {
   if (f.evaluations < 1) throw InputError("--evaluations", 0, "--evaluations", "must be at least 1");
   options.stage2_evaluations = f.evaluations;
   if (!f.time_budget.empty()) {
-    options.stage2_seconds = parseScalarFlag(f.time_budget, "--time-budget");
-    if (!(options.stage2_seconds > 0)) throw InputError("--time-budget", 0, "--time-budget", "must be positive");
+    options.stage2_cpu_seconds = parseScalarFlag(f.time_budget, "--time-budget");
+    if (!(options.stage2_cpu_seconds > 0)) throw InputError("--time-budget", 0, "--time-budget", "must be positive");
   }
   if (!f.max_horizon.empty()) {
     options.max_horizon = parseScalarFlag(f.max_horizon, "--max-horizon");
@@ -124,7 +124,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--threshold-range", flags->threshold_range, "velocity threshold range [rad/s] (default 1e-3:1)");
   sub->add_option("--min-dwell-range", flags->min_dwell_range, "minimum dwell range [s] (default 0.1:3)");
   sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 1200)");
-  sub->add_option("--time-budget", flags->time_budget, "wall-time guard of stage 2 [s] (default 38)");
+  sub->add_option("--time-budget", flags->time_budget, "stage 2's budget in CPU seconds, all threads (default 64, ≈ 32 s on 2 cores)");
   sub->add_option("--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
   sub->add_flag("--no-global", flags->no_global, "skip stage 2's global driver (CRS2)");

@@ -27,6 +27,10 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
   long steps = 0;
   for (;;) {
     options.duration = horizon;
+    // A candidate that needs far more steps than a sensible one is stiff or running away: stop it
+    // as diverged ("integration budget exhausted") instead of paying for it.
+    if (settings.max_steps_per_second > 0.0)
+      options.max_steps = static_cast<long>(settings.max_steps_per_second * horizon) + 1000;
     IterativeController controller(set.gains, scenario.qd, set.ramp);
     const SimulationResult r = simulate(plant, controller, x0, scenario.qd, options);
     steps += r.steps;
@@ -78,7 +82,8 @@ nlohmann::json ScenarioOutcome::toJson() const {
                       {"within_torque_limit", within_torque_limit},
                       {"peak_deflection", toJsonArray(peak_deflection)},
                       {"final_error", final_error},
-                      {"horizon", horizon}};
+                      {"horizon", horizon},
+                      {"steps", steps}};
   if (diverged) {
     j["divergence_time"] = optional(divergence_time);
     j["divergence_reason"] = divergence_reason;

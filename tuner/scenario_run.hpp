@@ -24,6 +24,7 @@ struct RunSettings {
   bool adaptive = true;             ///< lengthen the horizon until converged is decided
   double absolute_tolerance = 1e-9; ///< integrator
   double relative_tolerance = 1e-9; ///< integrator
+  double max_steps_per_second = 0.0; ///< integrator budget per simulated second (0: the simulator's)
   const std::atomic<bool>* cancel = nullptr;
 };
 

@@ -24,9 +24,9 @@ struct Stage1Options {
   Eigen::VectorXd rotor_inertia;    ///< B, for the damping scale of the start grid
   SearchBounds bounds;              ///< resolved
   bool with_ramp = true;            ///< S is a variable (else fixed at bounds.ramp.lower)
-  int starts = 4;                   ///< Ipopt runs, from the best points of a coarse grid
-  int max_iterations = 150;         ///< per Ipopt run
-  double max_seconds = 8.0;         ///< all runs together (CPU)
+  int starts = 3;                   ///< Ipopt runs, from the best points of a coarse grid
+  int max_iterations = 50;          ///< per Ipopt run
+  double max_seconds = 3.0;         ///< all runs together (CPU)
   bool progress = false;
 };
 

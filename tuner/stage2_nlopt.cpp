@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <iostream>
 #include <limits>
 #include <mutex>
@@ -19,18 +20,21 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// CPU time of the whole process (every thread) [s].
+double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 // z ↔ candidate.
 class Encoding {
  public:
   Encoding(int n, const SearchBounds& b, UpdateTrigger::Kind trigger) : n_(n), b_(b), trigger_(trigger) {
     for (int i = 0; i < n; ++i) add(std::log(b.kp_over_beta->lower), std::log(b.kp_over_beta->upper), 0.3);
     for (int i = 0; i < n; ++i) add(std::log(b.kd->lower), std::log(b.kd->upper), 0.3);
-    if (trigger != UpdateTrigger::Kind::velocity) period_ = add(std::log(b.period.lower), std::log(b.period.upper), 0.15);
+    if (trigger != UpdateTrigger::Kind::velocity && b.period.upper > b.period.lower) period_ = add(std::log(b.period.lower), std::log(b.period.upper), 0.15);
     if (b.ramp.upper > b.ramp.lower) ramp_ = add(b.ramp.lower, b.ramp.upper, 0.3);
-    if (trigger != UpdateTrigger::Kind::timer) {
+    if (trigger != UpdateTrigger::Kind::timer && b.threshold.upper > b.threshold.lower)
       threshold_ = add(std::log(b.threshold.lower), std::log(b.threshold.upper), 0.5);
+    if (trigger != UpdateTrigger::Kind::timer && b.min_dwell.upper > b.min_dwell.lower)
       dwell_ = add(b.min_dwell.lower, b.min_dwell.upper, 0.2);
-    }
   }
 
   int size() const { return static_cast<int>(lower_.size()); }
@@ -47,7 +51,8 @@ class Encoding {
     for (int i = 0; i < n_; ++i) z[i] = std::log(c.kp_over_beta[i]), z[n_ + i] = std::log(c.kd[i]);
     if (period_ >= 0) z[period_] = std::log(c.trigger.period);
     if (ramp_ >= 0) z[ramp_] = c.ramp;
-    if (threshold_ >= 0) z[threshold_] = std::log(c.trigger.threshold), z[dwell_] = c.trigger.min_dwell;
+    if (threshold_ >= 0) z[threshold_] = std::log(c.trigger.threshold);
+    if (dwell_ >= 0) z[dwell_] = c.trigger.min_dwell;
     for (int k = 0; k < size(); ++k) z[k] = std::clamp(z[k], lower_[k], upper_[k]);
     return z;
   }
@@ -58,9 +63,11 @@ class Encoding {
     c.kd.resize(n_);
     for (int i = 0; i < n_; ++i) c.kp_over_beta[i] = std::exp(z[i]), c.kd[i] = std::exp(z[n_ + i]);
     c.trigger.kind = trigger_;
-    if (period_ >= 0) c.trigger.period = std::exp(z[period_]);
+    c.trigger.period = period_ >= 0 ? std::exp(z[period_]) : std::clamp(c.trigger.period, b_.period.lower, b_.period.upper);
     c.ramp = ramp_ >= 0 ? z[ramp_] : b_.ramp.lower;
-    if (threshold_ >= 0) c.trigger.threshold = std::exp(z[threshold_]), c.trigger.min_dwell = z[dwell_];
+    c.trigger.threshold = threshold_ >= 0 ? std::exp(z[threshold_])
+                                          : std::clamp(c.trigger.threshold, b_.threshold.lower, b_.threshold.upper);
+    c.trigger.min_dwell = dwell_ >= 0 ? z[dwell_] : std::clamp(c.trigger.min_dwell, b_.min_dwell.lower, b_.min_dwell.upper);
     return c;
   }
 
@@ -87,6 +94,7 @@ struct Driver {
   const Candidate& defaults;
   ThreadPool& pool;
   Clock::time_point deadline;
+  double cpu_deadline;
   std::mutex& progress_mutex;
   Stage2Driver report;
   double best = kInf;
@@ -104,7 +112,7 @@ struct Driver {
   }
 
   double evaluate(const double* z) {
-    if (budget <= 0 || Clock::now() > deadline) throw nlopt::forced_stop();
+    if (budget <= 0 || Clock::now() > deadline || processCpuSeconds() > cpu_deadline) throw nlopt::forced_stop();
     --budget;
     ++report.evaluations;
     const Candidate c = encoding.decode(z, defaults);
@@ -127,47 +135,47 @@ struct Driver {
     return static_cast<Driver*>(data)->evaluate(z);
   }
 
+  // One NLopt run from z with `evaluations` more; Subplex is restarted from its best point
+  // while a restart still improves it by more than 1e-3 s and budget remains.
   void run(nlopt::algorithm algorithm, std::vector<double> z, long evaluations) {
-    nlopt::opt opt(algorithm, encoding.size());
-    opt.set_lower_bounds(encoding.lower());
-    opt.set_upper_bounds(encoding.upper());
-    opt.set_min_objective(&Driver::callback, this);
-    opt.set_maxeval(static_cast<int>(evaluations) + 1);
-    opt.set_xtol_abs(1e-3);
-    opt.set_ftol_abs(1e-3);
-    if (algorithm == nlopt::LN_SBPLX) opt.set_initial_step(encoding.steps());
     budget = evaluations;
-    double value = 0.0;
-    try {
-      const nlopt::result r = opt.optimize(z, value);
-      report.stop = r == nlopt::MAXEVAL_REACHED ? "evaluation budget"
-                    : r == nlopt::XTOL_REACHED  ? "step tolerance"
-                    : r == nlopt::FTOL_REACHED  ? "value tolerance"
-                                                : "nlopt result " + std::to_string(static_cast<int>(r));
-    } catch (const nlopt::forced_stop&) {
-      report.stop = budget <= 0 ? "evaluation budget" : "time budget";
-    } catch (const std::exception& e) {
-      report.stop = std::string("nlopt: ") + e.what();
+    for (int attempt = 0; attempt < 4 && budget > 0; ++attempt) {
+      const double before = best;
+      nlopt::opt opt(algorithm, encoding.size());
+      opt.set_lower_bounds(encoding.lower());
+      opt.set_upper_bounds(encoding.upper());
+      opt.set_min_objective(&Driver::callback, this);
+      opt.set_maxeval(static_cast<int>(budget) + 1);
+      opt.set_xtol_abs(1e-3);
+      opt.set_ftol_abs(1e-3);
+      if (algorithm == nlopt::LN_SBPLX) opt.set_initial_step(encoding.steps());
+      double value = 0.0;
+      try {
+        const nlopt::result r = opt.optimize(z, value);
+        report.stop = r == nlopt::MAXEVAL_REACHED ? "evaluation budget"
+                      : r == nlopt::XTOL_REACHED  ? "step tolerance"
+                      : r == nlopt::FTOL_REACHED  ? "value tolerance"
+                                                  : "nlopt result " + std::to_string(static_cast<int>(r));
+      } catch (const nlopt::forced_stop&) {
+        report.stop = budget <= 0 ? "evaluation budget" : "time budget";
+        return;
+      } catch (const std::exception& e) {
+        report.stop = std::string("nlopt: ") + e.what();
+      }
+      if (algorithm != nlopt::LN_SBPLX || !(best < before - 1e-3)) return;
+      z = best_z;
+      report.stop += ", restarted";
     }
   }
 };
 
 }  // namespace
 
-Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                           const Candidate& candidate, const RunSettings& run, double horizon,
-                           bool adaptive, ThreadPool& pool) {
-  GainSet set;
-  set.gains = {candidate.kp_over_beta, candidate.kd, 1.0};  // the loop sees K_P/β only
-  set.trigger = candidate.trigger;
-  set.ramp = candidate.ramp;
-  RunSettings settings = run;
-  settings.adaptive = adaptive;
-  settings.min_horizon = adaptive ? std::min(run.min_horizon, horizon) : horizon;
-  settings.max_horizon = adaptive ? run.max_horizon : horizon;
-  std::vector<ScenarioOutcome> outcomes(scenarios.size());
-  pool.parallelFor(scenarios.size(), [&](std::size_t k) { outcomes[k] = runScenario(plant, set, scenarios[k], settings); });
+namespace {
 
+// The score of one candidate from its scenario outcomes (see the header).
+Stage2Score scoreOutcomes(const std::vector<ScenarioOutcome>& outcomes, const Candidate& candidate,
+                          const RunSettings& run) {
   const double window = settleWindow(candidate.trigger, true);
   Stage2Score score;
   score.converged = true;
@@ -195,6 +203,44 @@ Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Sce
   return score;
 }
 
+GainSet loopGains(const Candidate& c) {
+  GainSet set;
+  set.gains = {c.kp_over_beta, c.kd, 1.0};  // the loop sees K_P/β only
+  set.trigger = c.trigger;
+  set.ramp = c.ramp;
+  return set;
+}
+
+}  // namespace
+
+std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
+                                         const std::vector<Candidate>& candidates, const RunSettings& run,
+                                         double horizon, ThreadPool& pool) {
+  RunSettings settings = run;
+  settings.adaptive = false;
+  settings.min_horizon = settings.max_horizon = horizon;
+  const std::size_t m = scenarios.size();
+  std::vector<ScenarioOutcome> outcomes(candidates.size() * m);
+  pool.parallelFor(outcomes.size(), [&](std::size_t k) {
+    outcomes[k] = runScenario(plant, loopGains(candidates[k / m]), scenarios[k % m], settings);
+  });
+  std::vector<Stage2Score> scores;
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    scores.push_back(scoreOutcomes({outcomes.begin() + c * m, outcomes.begin() + (c + 1) * m}, candidates[c], run));
+  return scores;
+}
+
+Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
+                           const Candidate& candidate, const RunSettings& run, double horizon,
+                           bool adaptive, ThreadPool& pool) {
+  if (!adaptive) return scoreCandidates(plant, scenarios, {candidate}, run, horizon, pool).front();
+  RunSettings settings = run;
+  settings.min_horizon = std::min(run.min_horizon, horizon);
+  std::vector<ScenarioOutcome> outcomes(scenarios.size());
+  pool.parallelFor(scenarios.size(), [&](std::size_t k) { outcomes[k] = runScenario(plant, loopGains(candidate), scenarios[k], settings); });
+  return scoreOutcomes(outcomes, candidate, run);
+}
+
 nlohmann::json Stage2Driver::toJson() const {
   return {{"algorithm", algorithm}, {"evaluations", evaluations}, {"best", best}, {"stop", stop}, {"seconds", seconds}};
 }
@@ -205,7 +251,9 @@ nlohmann::json Stage2Result::toJson() const {
                       {"converged", score.converged},
                       {"within_torque_limit", score.within_limit},
                       {"worst_time", score.worst_time ? nlohmann::json(*score.worst_time) : nlohmann::json()},
-                      {"start_ramp", start_ramp},
+                      {"start_score", start_score.value},
+                      {"scanned", scanned},
+                      {"global_used", global_used},
                       {"evaluations", evaluations},
                       {"seconds", seconds}};
   j["drivers"] = nlohmann::json::array();
@@ -217,74 +265,120 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
                        const Candidate& start_candidate, const Stage2Options& options, ThreadPool& pool) {
   const auto t0 = Clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_seconds));
+  const double cpu_deadline = processCpuSeconds() + options.max_cpu_seconds;
   const int n = static_cast<int>(start_candidate.kd.size());
   const Encoding encoding(n, options.bounds, options.trigger);
   Stage2Result result;
+  const Candidate start = encoding.decode(encoding.encode(start_candidate).data(), start_candidate);
 
-  // The ramp first: stage 1 knows nothing of torque peaks, and the ramp is what brings them down.
-  Candidate start = encoding.decode(encoding.encode(start_candidate).data(), start_candidate);
-  Stage2Score start_score;
-  start_score.value = kInf;
+  // The T × S scan, all at one horizon long enough for the prediction to show.
+  std::vector<Candidate> grid{start};
   {
-    std::vector<double> ramps{start.ramp};
+    std::vector<double> periods{start.trigger.period}, ramps{start.ramp};
+    const Range& T = options.bounds.period;
+    if (options.trigger != UpdateTrigger::Kind::velocity)
+      for (int k = 0; k < 12 && T.upper > T.lower; ++k) periods.push_back(T.lower * std::pow(T.upper / T.lower, k / 11.0));
     if (options.bounds.ramp.upper > options.bounds.ramp.lower)
-      for (double s : {0.0, 0.3, 0.6, 1.0, 1.5, 2.0, 2.5, 3.0})
-        if (options.bounds.ramp.contains(s) && std::abs(s - start.ramp) > 1e-9) ramps.push_back(s);
-    double best_time = kInf;
-    for (double s : ramps) {
-      Candidate c = start;
-      c.ramp = s;
-      const double window = settleWindow(c.trigger, true);
-      const double horizon = std::isfinite(best_time) ? std::clamp(1.5 * best_time + window + 1.0, 3.0 * window,
-                                                                  options.run.max_horizon)
-                                                      : options.run.max_horizon;
-      const Stage2Score score = scoreCandidate(plant, scenarios, c, options.run, horizon, false, pool);
-      ++result.evaluations;
-      if (score.value < start_score.value) {
-        start_score = score;
-        result.start_ramp = s;
-        if (score.converged) best_time = *score.worst_time;
+      for (double s : {0.0, 0.3, 0.6, 1.0, 1.5, 2.0, 3.0})
+        if (options.bounds.ramp.contains(s)) ramps.push_back(s);
+    for (double period : periods)
+      for (double ramp : ramps) {
+        Candidate c = start;
+        c.trigger.period = period;
+        c.ramp = ramp;
+        if (period != start.trigger.period || ramp != start.ramp) grid.push_back(c);
       }
-    }
-    start.ramp = result.start_ramp;
-    if (options.progress)
-      std::cerr << "tune: stage 2 start: ramp " << start.ramp << " s, score " << start_score.value << "\n";
   }
-
+  const double longest_window = settleWindow(
+      [&] { UpdateTrigger t = start.trigger; t.period = options.bounds.period.upper; return t; }(), true);
+  const double scan_horizon =
+      std::clamp(2.5 * options.predicted_time + longest_window, std::min(15.0, options.run.max_horizon),
+                 options.run.max_horizon);
+  const std::vector<Stage2Score> scanned = scoreCandidates(plant, scenarios, grid, options.run, scan_horizon, pool);
+  result.scanned = static_cast<long>(grid.size());
+  result.start_score = scanned.front();
+  std::vector<std::size_t> order(grid.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return scanned[a].value < scanned[b].value; });
+  const std::size_t first = order.front();
+  std::size_t second = order.size() > 1 ? order[1] : first;
+  for (std::size_t k : order)  // the best of another T basin
+    if (std::abs(std::log(grid[k].trigger.period / grid[first].trigger.period)) > 0.25) {
+      second = k;
+      break;
+    }
+  const bool misled = !scanned[first].converged;
   std::mutex progress_mutex;
-  auto make = [&](const char* name) {
-    Driver d{plant, scenarios, options, encoding, start, pool, deadline, progress_mutex, {}, kInf, {}, {}, 0};
+  auto make = [&](const char* name, std::size_t from) {
+    Driver d{plant, scenarios, options, encoding, grid[from], pool, deadline, cpu_deadline, progress_mutex, {}, kInf, {}, {}, 0};
     d.report.algorithm = name;
-    d.best = start_score.value;  // the scan's score: its horizon rule already applies
-    d.best_z = encoding.encode(start);
-    d.best_score = start_score;
+    d.best = scanned[from].value;
+    d.best_z = encoding.encode(grid[from]);
+    d.best_score = scanned[from];
     return d;
   };
-  Driver local = make("subplex");
-  Driver global = make("crs2+subplex");
+  // Starts for the local searches: the scan's ranking, one per (T, ramp) basin, dealt
+  // alternately to A and B, so that budget left after a search settles goes to the next basin.
+  std::vector<std::size_t> basins;
+  for (std::size_t k : order) {
+    bool near = false;
+    for (std::size_t j : basins)
+      near = near || (std::abs(std::log(grid[k].trigger.period / grid[j].trigger.period)) < 0.25 &&
+                      std::abs(grid[k].ramp - grid[j].ramp) < 0.25);
+    if (!near && scanned[k].value < 10.0 * options.run.max_horizon) basins.push_back(k);
+  }
+  if (basins.empty()) basins.push_back(first);
+  std::vector<std::size_t> starts_a, starts_b;
+  for (std::size_t k = 0; k < basins.size(); ++k) (k % 2 == 0 ? starts_a : starts_b).push_back(basins[k]);
+  // B goes global where the surrogate misleads, and where the scan found a single basin (a
+  // second local search from the same point would repeat A).
+  result.global_used = options.global && (misled || starts_b.empty());
+  if (starts_b.empty()) starts_b.push_back(second);
+
+  if (options.progress)
+    std::cerr << "tune: stage 2 scan of " << grid.size() << " (T, ramp) pairs at " << scan_horizon
+              << " s: stage 1's point scores " << scanned.front().value << ", best " << scanned[first].value
+              << " (T " << grid[first].trigger.period << " s, ramp " << grid[first].ramp << " s)"
+              << (misled ? "; no point converges everywhere: the surrogate misleads" : "")
+              << (result.global_used ? "; driver B searches globally" : "") << "\n";
+
+  Driver a = make("subplex", starts_a.front());
+  Driver b = make(result.global_used ? "crs2+subplex" : "subplex", result.global_used ? first : starts_b.front());
+  auto local = [&](Driver& d, const std::vector<std::size_t>& starts, long evaluations) {
+    const long end = d.report.evaluations + evaluations;
+    for (std::size_t k : starts) {
+      if (d.report.evaluations >= end) break;
+      d.run(nlopt::LN_SBPLX, encoding.encode(grid[k]), end - d.report.evaluations);
+      if (d.report.stop == "time budget") break;
+    }
+  };
   auto timed = [](Driver& d, auto body) {
     const auto t = Clock::now();
     body();
     d.report.seconds = std::chrono::duration<double>(Clock::now() - t).count();
     d.report.best = d.best;
   };
-  std::thread local_thread([&] { timed(local, [&] { local.run(nlopt::LN_SBPLX, encoding.encode(start), options.evaluations); }); });
+  std::thread a_thread([&] { timed(a, [&] { local(a, starts_a, options.evaluations); }); });
   if (options.global) {
-    timed(global, [&] {
-      const long global_part = options.evaluations * 3 / 5;
-      global.run(nlopt::GN_CRS2_LM, encoding.encode(start), global_part);
-      const std::string stop = global.report.stop;
-      global.run(nlopt::LN_SBPLX, global.best_z, options.evaluations - global.report.evaluations);
-      global.report.stop = "crs2: " + stop + "; subplex: " + global.report.stop;
+    timed(b, [&] {
+      if (result.global_used) {
+        b.run(nlopt::GN_CRS2_LM, b.best_z, options.evaluations * 3 / 5);
+        const std::string stop = b.report.stop;
+        b.run(nlopt::LN_SBPLX, b.best_z, options.evaluations - b.report.evaluations);
+        b.report.stop = "crs2: " + stop + "; subplex: " + b.report.stop;
+      } else {
+        local(b, starts_b, options.evaluations);
+      }
     });
   }
-  local_thread.join();
+  a_thread.join();
 
-  const Driver& winner = (options.global && global.best < local.best) ? global : local;
+  const Driver& winner = (options.global && b.best < a.best) ? b : a;
   result.best = encoding.decode(winner.best_z.data(), start);
   result.score = winner.best_score;
-  result.drivers.push_back(local.report);
-  if (options.global) result.drivers.push_back(global.report);
+  result.drivers.push_back(a.report);
+  if (options.global) result.drivers.push_back(b.report);
+  result.evaluations = result.scanned;
   for (const auto& d : result.drivers) result.evaluations += d.evaluations;
   result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return result;

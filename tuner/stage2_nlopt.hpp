@@ -1,11 +1,16 @@
 // Stage 2 of tuning (SPEC §5): NLopt, derivative-free, on the simulated worst-case convergence
 // time over the tuning scenarios (the full simulator, scenarios in parallel on a ThreadPool).
-// Two drivers run side by side, each with its own NLopt object and incumbent (so each is
-// deterministic for a given evaluation budget):
-//   local:  Subplex (LN_SBPLX) from stage 1's point — Subplex only compares values, which suits
-//           an objective with jumps (an update more or less, an overshoot touching the band);
-//   global: CRS2 with local mutation (GN_CRS2_LM) over the whole box, for where the surrogate
-//           misleads, then Subplex from its best.
+// First a scan in simulation over the period T and the ramp S with stage 1's gains (the
+// convergence time is multimodal in T — an update that comes while the elastic modes swing
+// one way or the other — and stage 1 knows nothing of torque peaks, which the ramp brings
+// down). Then two drivers run side by side, each with its own NLopt object and incumbent (so
+// each is deterministic for a given evaluation budget):
+//   A: Subplex (LN_SBPLX) from the scan's best — Subplex only compares values, which suits an
+//      objective with jumps (an update more or less, an overshoot touching the band);
+//   B: Subplex from the best point of another T basin; or, where the surrogate misleads (no
+//      scanned point converges on every scenario), CRS2 with local mutation (GN_CRS2_LM), a
+//      global method, over the whole box, then Subplex from its best.
+// Subplex is restarted from its best point while it improves and budget remains.
 // Variables: ln K_P' (N), ln K_D (N), ln T (timer, either), S (when the ramp range is open),
 // ln thr and the minimum dwell (velocity, either).
 // The score of a candidate: the worst t_c when every scenario converges; otherwise the horizon
@@ -29,8 +34,12 @@ struct Stage2Options {
   UpdateTrigger::Kind trigger = UpdateTrigger::Kind::timer;
   RunSettings run;                     ///< tolerance, torque limit, integrator; max_horizon caps a run
   long evaluations = 1200;             ///< per driver (the main, reproducible budget)
-  double max_seconds = 40.0;           ///< wall-time guard over both drivers
-  bool global = true;                  ///< run the global driver beside the local one
+  /// Guard over both drivers in process CPU time, so that a loaded machine stops the search at
+  /// the same point as an idle one (≈ half of it in wall time on 2 free cores).
+  double max_cpu_seconds = 64.0;
+  double max_seconds = 180.0;          ///< wall-time guard (a last resort on a starved machine)
+  bool global = true;                  ///< run driver B beside A
+  double predicted_time = 10.0;        ///< stage 1's prediction [s]: sets the scan's horizon
   bool progress = false;
 };
 
@@ -55,12 +64,20 @@ struct Stage2Driver {
 struct Stage2Result {
   Candidate best;
   Stage2Score score;
-  double start_ramp = 0.0;             ///< the ramp chosen by the scan before the drivers
+  Stage2Score start_score;             ///< stage 1's point as simulated
+  long scanned = 0;                    ///< candidates of the T × S scan
+  bool global_used = false;            ///< driver B ran the global method
   std::vector<Stage2Driver> drivers;
   long evaluations = 0;                ///< simulated candidates, all drivers and the ramp scan
   double seconds = 0.0;
   nlohmann::json toJson() const;
 };
+
+/// Scores candidates on the scenarios at a fixed horizon, every (candidate, scenario) run one
+/// pool task.
+std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
+                                         const std::vector<Candidate>& candidates, const RunSettings& run,
+                                         double horizon, ThreadPool& pool);
 
 /// Scores one candidate on the scenarios (fixed horizon, or adaptive up to run.max_horizon).
 Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "analysis/simulation_result.hpp"
+#include "analysis/static_map.hpp"
 
 namespace ejtune {
 
@@ -120,7 +121,10 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
       " held out, " + std::to_string(pool.size()) + " threads, mode " + toString(options.mode));
 
   // Stage 1.
-  Surrogate surrogate(plant, scenarios, options.tolerance, options.surrogate, {});
+  Surrogate surrogate(plant, scenarios, options.tolerance, options.surrogate,
+                      [&arm](const IterativeGains& gains, const Eigen::VectorXd& q_desired) {
+                        return rhoLocal(arm, gains, q_desired);
+                      });
   Stage1Options s1;
   s1.strict = strict;
   s1.alpha = result.alpha;
@@ -146,20 +150,41 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   Stage2Options s2;
   s2.bounds = bounds;
   s2.trigger = options.trigger;
-  s2.run.tolerance = options.tolerance;
+  s2.run.tolerance = options.stage2_band * options.tolerance;
+  s2.run.absolute_tolerance = s2.run.relative_tolerance = 1e-8;  // the band margin covers the difference
   s2.run.torque_limit = options.torque_limit;
-  s2.run.max_horizon = std::min(options.max_horizon, options.stage2_max_horizon);
+  // Long enough for three settle windows of the longest period allowed.
+  s2.run.max_horizon = std::min(options.max_horizon, std::max(options.stage2_max_horizon, 6.0 * bounds.period.upper));
   s2.evaluations = options.stage2_evaluations;
-  s2.max_seconds = options.stage2_seconds;
+  s2.max_cpu_seconds = options.stage2_cpu_seconds;
   s2.global = options.global;
+  s2.predicted_time = result.stage1->found ? result.stage1->predicted_time : 10.0;
+  s2.run.max_steps_per_second = 2000.0;
   s2.progress = options.progress;
   result.stage2 = runStage2(plant, scenarios, start, s2, pool);
   const Candidate& best = result.stage2->best;
 
   // β, γ: the smallest β for which (b) holds, the best γ for K (analysis/conditions).
   result.gains = splitGains(best, result.alpha, options.kp_margin);
-  result.conditions = checkConditions(K, result.gains.gains, result.alpha);
-  result.gains.gamma = result.conditions->gamma;
+  result.gains.gamma = checkConditions(K, result.gains.gains, result.alpha).gamma;
+  {
+    // What `ejtune check --gamma γ --qd q_d --q0 q_0` prints for the tuned gains (first scenario).
+    CheckOptions check;
+    check.alpha = result.alpha;
+    check.conditions.gamma = result.gains.gamma;
+    check.q_desired = scenarios.front().qd;
+    check.q0 = scenarios.front().q0;
+    check.static_map.tolerance = options.tolerance;
+    result.check = runCheck(arm, result.gains.gains, check);
+    if (result.alpha_result) {  // α was computed here, not given: say so as check would
+      result.check->alpha_source = "computed";
+      result.check->alpha_lower = result.alpha_result->lower;
+      result.check->alpha_upper = result.alpha_result->upper;
+      result.check->alpha_certified = result.alpha_result->certified;
+      result.check->alpha_details = result.alpha_result->toJson();
+    }
+  }
+  const ConditionsResult& conditions = result.check->conditions;
   result.predicted = surrogate.predict(result.gains);
   say("stage 2 (NLopt): worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
@@ -175,9 +200,9 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   say(result.verification->briefReport());
 
   const VerificationSummary tuning = result.verification->tuning(), held = result.verification->heldOut();
-  if (strict && !result.conditions->all_hold) {  // cannot happen by construction; never hide it
+  if (strict && !conditions.all_hold) {  // cannot happen by construction; never hide it
     result.feasible = false;
-    result.reason = "the tuned gains violate the conditions: " + result.conditions->briefReport();
+    result.reason = "the tuned gains violate the conditions: " + conditions.briefReport();
   }
   if (strict && tuning.within_torque_limit < tuning.scenarios) {
     result.feasible = false;
@@ -189,8 +214,8 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     result.reason = "no gains satisfying (a)–(d) were found that converge on every tuning scenario (" +
                     std::to_string(tuning.converged) + "/" + std::to_string(tuning.scenarios) + ")";
   }
-  if (!strict && !result.conditions->all_hold)
-    result.warnings.push_back("relaxed: the sufficient conditions do not hold (" + result.conditions->briefReport() +
+  if (!strict && !conditions.all_hold)
+    result.warnings.push_back("relaxed: the sufficient conditions do not hold (" + conditions.briefReport() +
                               "); convergence rests on the simulations alone");
   if (!tuning.allConverged())
     result.warnings.push_back(std::to_string(tuning.scenarios - tuning.converged) + " of " +
@@ -217,7 +242,7 @@ nlohmann::json TuneResult::toJson() const {
   if (feasible || verification) j["gains"] = gainsJson(gains);
   j["alpha"] = alpha;
   if (alpha_result) j["alpha_bracket"] = alpha_result->toJson();
-  j["conditions"] = conditions ? conditions->toJson() : nlohmann::json();
+  j["conditions"] = check ? check->toJson() : nlohmann::json();
   j["predicted"] = predicted ? predicted->toJson() : nlohmann::json();
   j["verification"] = verification ? verification->toJson() : nlohmann::json();
   j["stages"] = {{"ipopt", stage1 ? stage1->toJson() : nlohmann::json()},
@@ -249,7 +274,7 @@ std::string TuneResult::fullReport() const {
   std::ostringstream s;
   s << briefReport() << "\n";
   s << "α = " << alpha << "\n";
-  if (conditions) s << conditions->fullReport() << "\n";
+  if (check) s << check->fullReport() << "\n";
   if (predicted) s << predicted->briefReport() << "\n";
   if (stage1) s << "stage 1 (Ipopt): " << stage1->runs << " runs, " << stage1->evaluations << " surrogate evaluations, "
                 << stage1->seconds << " s, predicted " << stage1->predicted_time << " s\n";

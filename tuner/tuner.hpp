@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "analysis/alpha.hpp"
+#include "analysis/check.hpp"
 #include "analysis/conditions.hpp"
 #include "analysis/gain_set.hpp"
 #include "model/arm.hpp"
@@ -42,10 +43,12 @@ struct TuneOptions {
   SearchBounds bounds;                    ///< defaults from K and B (search_space.hpp)
   bool tune_ramp = true;                  ///< the ramp is a variable (else fixed at bounds.ramp.lower)
   double kp_margin = 1e-3;                ///< strict: K_P ≥ α (1 + this) and β ≤ β_max (1 − this)
-  int stage1_starts = 4;
-  double stage1_seconds = 6.0;            ///< Ipopt CPU budget, all starts
+  int stage1_starts = 3;
+  double stage1_seconds = 3.0;            ///< Ipopt CPU budget, all starts
   long stage2_evaluations = 1200;         ///< per NLopt driver
-  double stage2_seconds = 38.0;           ///< wall-time guard of stage 2
+  double stage2_cpu_seconds = 64.0;       ///< stage 2's guard in process CPU time (≈ 32 s on 2 cores)
+  double stage2_band = 0.9;               ///< stage 2 asks for the band stage2_band · tolerance: a margin
+                                          ///< that keeps the verified time off the edge of a jump
   double stage2_max_horizon = 60.0;       ///< longest simulated horizon inside stage 2 [s]
   bool global = true;                     ///< stage 2's global driver
   double max_horizon = 240.0;             ///< verification: longest horizon per scenario [s]
@@ -60,7 +63,7 @@ struct TuneResult {
   GainSet gains;                          ///< the tuned set (γ included)
   double alpha = 0.0;                     ///< α used by the conditions (upper value of the bracket)
   std::optional<AlphaResult> alpha_result;  ///< when computed here
-  std::optional<ConditionsResult> conditions;
+  std::optional<CheckResult> check;       ///< `ejtune check` on the tuned gains (its JSON is "conditions")
   std::optional<Prediction> predicted;
   std::optional<Stage1Result> stage1;
   std::optional<Stage2Result> stage2;
@@ -68,7 +71,8 @@ struct TuneResult {
   std::vector<std::string> warnings;      ///< everything a user must not miss (relaxed mode: failures)
   double seconds = 0.0;
 
-  /// SPEC §8: {"gains", "mode", "conditions", "predicted", "verification", + extras}.
+  /// SPEC §8: {"gains", "mode", "conditions" (exactly as `check` prints it), "predicted",
+  /// "verification", + extras}.
   nlohmann::json toJson() const;
   std::string briefReport() const;
   std::string fullReport() const;
