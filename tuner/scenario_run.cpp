@@ -39,6 +39,7 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
     outcome.convergence_time = r.convergence_time;
     outcome.divergence_time = r.divergence_time;
     outcome.divergence_reason = r.divergence_reason;
+    outcome.stop_reason = r.stop_reason;
     outcome.updates = static_cast<int>(r.updates.size());
     outcome.iterations = 0;
     if (r.convergence_time) {
@@ -52,7 +53,9 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
     outcome.last_update_error = r.updates.empty() ? 0.0 : r.updates.back().error;
     outcome.horizon = horizon;
     const bool cancelled = settings.cancel && settings.cancel->load();
-    if (r.converged || r.diverged || cancelled || !settings.adaptive || horizon >= settings.max_horizon) break;
+    if (r.converged || r.diverged || !r.stop_reason.empty() || cancelled || !settings.adaptive ||
+        horizon >= settings.max_horizon)
+      break;
     // Still within the band at the end but not yet for a whole window: just long enough to
     // decide; else twice as long.
     const double inf_error = (scenario.qd - r.final_q).cwiseAbs().maxCoeff();
@@ -88,6 +91,7 @@ nlohmann::json ScenarioOutcome::toJson() const {
     j["divergence_time"] = optional(divergence_time);
     j["divergence_reason"] = divergence_reason;
   }
+  if (!stop_reason.empty()) j["stop_reason"] = stop_reason;
   return j;
 }
 
@@ -105,6 +109,8 @@ std::string ScenarioOutcome::briefReport() const {
     s << "diverged at t = " << divergence_time.value_or(horizon) << " s (" << divergence_reason << ")";
   else if (converged)
     s << "converged at t = " << *convergence_time << " s after " << iterations << " iterations";
+  else if (!stop_reason.empty())
+    s << "stopped early: " << stop_reason;
   else
     s << "not converged within " << horizon << " s (final error " << final_error << " rad)";
   s << "; peak torque " << vec(peak_demanded_torque, 4) << " Nm" << (within_torque_limit ? "" : " ABOVE THE LIMIT")

@@ -36,6 +36,7 @@ struct ScenarioOutcome {
   std::optional<double> convergence_time;  ///< t_c [s]
   std::optional<double> divergence_time;
   std::string divergence_reason;
+  std::string stop_reason;                 ///< the run ended early without diverging (step budget, interrupt)
   int iterations = 0;       ///< iterations up to t_c, the one it converged in included
   int updates = 0;          ///< updates over the whole horizon
   Eigen::VectorXd peak_torque;            ///< max |u_j| applied

@@ -185,7 +185,7 @@ Stage2Score scoreOutcomes(const std::vector<ScenarioOutcome>& outcomes, const Ca
     double value;
     if (o.converged) {
       value = *o.convergence_time;
-    } else if (o.diverged) {
+    } else if (o.diverged || !o.stop_reason.empty()) {  // blew up, or too stiff to be worth simulating
       value = 10.0 * run.max_horizon;
     } else {
       const double error = std::max(o.final_error, o.last_update_error);
@@ -277,10 +277,13 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
     std::vector<double> periods{start.trigger.period}, ramps{start.ramp};
     const Range& T = options.bounds.period;
     if (options.trigger != UpdateTrigger::Kind::velocity)
-      for (int k = 0; k < 12 && T.upper > T.lower; ++k) periods.push_back(T.lower * std::pow(T.upper / T.lower, k / 11.0));
-    if (options.bounds.ramp.upper > options.bounds.ramp.lower)
+      for (int k = 0; k < options.scan_periods && T.upper > T.lower; ++k)
+        periods.push_back(T.lower * std::pow(T.upper / T.lower, k / std::max(1.0, options.scan_periods - 1.0)));
+    if (options.bounds.ramp.upper > options.bounds.ramp.lower) {
+      int taken = 0;
       for (double s : {0.0, 0.3, 0.6, 1.0, 1.5, 2.0, 3.0})
-        if (options.bounds.ramp.contains(s)) ramps.push_back(s);
+        if (options.bounds.ramp.contains(s) && taken++ < options.scan_ramps) ramps.push_back(s);
+    }
     for (double period : periods)
       for (double ramp : ramps) {
         Candidate c = start;

@@ -156,6 +156,8 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   // Long enough for three settle windows of the longest period allowed.
   s2.run.max_horizon = std::min(options.max_horizon, std::max(options.stage2_max_horizon, 6.0 * bounds.period.upper));
   s2.evaluations = options.stage2_evaluations;
+  s2.scan_periods = options.scan_periods;
+  s2.scan_ramps = options.scan_ramps;
   s2.max_cpu_seconds = options.stage2_cpu_seconds;
   s2.global = options.global;
   s2.predicted_time = result.stage1->found ? result.stage1->predicted_time : 10.0;

@@ -46,6 +46,8 @@ struct TuneOptions {
   int stage1_starts = 3;
   double stage1_seconds = 3.0;            ///< Ipopt CPU budget, all starts
   long stage2_evaluations = 1200;         ///< per NLopt driver
+  int scan_periods = 12;                  ///< stage 2's scan: periods ...
+  int scan_ramps = 7;                     ///< ... and ramps
   double stage2_cpu_seconds = 64.0;       ///< stage 2's guard in process CPU time (≈ 32 s on 2 cores)
   double stage2_band = 0.9;               ///< stage 2 asks for the band stage2_band · tolerance: a margin
                                           ///< that keeps the verified time off the edge of a jump
