@@ -79,7 +79,7 @@ GainSet readGainSet(const std::string& path, int n) {
 
 void writeGainSet(const std::string& path, const GainSet& set) {
   YAML::Emitter out;
-  out.SetDoublePrecision(12);
+  out.SetDoublePrecision(17);  // round-trips every double: a re-read file gives the same run
   auto vec = [&](const Eigen::VectorXd& v) {
     out << YAML::Flow << YAML::BeginSeq;
     for (int i = 0; i < v.size(); ++i) out << v[i];

@@ -124,7 +124,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--threshold-range", flags->threshold_range, "velocity threshold range [rad/s] (default 1e-3:1)");
   sub->add_option("--min-dwell-range", flags->min_dwell_range, "minimum dwell range [s] (default 0.1:3)");
   sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 1200)");
-  sub->add_option("--time-budget", flags->time_budget, "stage 2's budget in CPU seconds, all threads (default 64, ≈ 32 s on 2 cores)");
+  sub->add_option("--time-budget", flags->time_budget, "stage 2's budget in CPU seconds, all threads (default 56, ≈ 28 s on 2 cores)");
   sub->add_option("--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
   sub->add_flag("--no-global", flags->no_global, "skip stage 2's global driver (CRS2)");

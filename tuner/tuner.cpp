@@ -161,7 +161,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   s2.max_cpu_seconds = options.stage2_cpu_seconds;
   s2.global = options.global;
   s2.predicted_time = result.stage1->found ? result.stage1->predicted_time : 10.0;
-  s2.run.max_steps_per_second = 2000.0;
+  s2.run.max_steps_per_second = 600.0;  // good candidates take 100-300 steps per simulated second
   s2.progress = options.progress;
   result.stage2 = runStage2(plant, scenarios, start, s2, pool);
   const Candidate& best = result.stage2->best;
