@@ -150,8 +150,8 @@ int run(const RegionFlags& f) {
     ao.max_seconds = 30.0;
     const AlphaResult a = computeAlpha(base.arm, ao);
     alpha = a.certified && std::isfinite(a.upper) ? a.upper : a.lower;
-    alpha_source = a.certified ? "certified upper bound, " + a.method
-                               : "lower bound, not certified (" + a.stop_reason + "), " + a.method;
+    alpha_source = a.certified ? "certified upper bound (method " + a.method + ")"
+                               : "lower bound, not certified (" + a.stop_reason + "; method " + a.method + ")";
   }
   options.theory = [alpha](const RegionSetting& s) { return theoryVerdict(s, alpha); };
   options.static_map = [&base](const RegionSetting& s) { return staticVerdict(base, s); };

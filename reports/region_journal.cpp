@@ -28,8 +28,17 @@ std::string firstDifference(const nlohmann::json& a, const nlohmann::json& b, co
 RegionJournal::RegionJournal(const std::string& dir, const nlohmann::json& settings, bool resume)
     : path_(dir + "/" + kRegionJournal) {
   const bool fresh = !resume || !std::filesystem::exists(path_) || std::filesystem::file_size(path_) == 0;
+  bool ends_cut = false;  // a last line cut short by a hard stop: end it before appending
+  if (!fresh) {
+    std::ifstream in(path_, std::ios::binary | std::ios::ate);
+    if (in.tellg() > 0) {
+      in.seekg(-1, std::ios::end);
+      ends_cut = in.get() != '\n';
+    }
+  }
   out_.open(path_, fresh ? std::ios::trunc : std::ios::app);
   if (!out_) throw InputError(path_, 0, "--out", "cannot write the journal");
+  if (ends_cut) out_ << "\n";
   if (fresh) out_ << nlohmann::json{{"ejtune_region_journal", 1}, {"settings", settings}}.dump() << "\n" << std::flush;
 }
 
@@ -50,12 +59,11 @@ std::vector<RegionSample> loadRegionJournal(const std::string& dir, const nlohma
   while (std::getline(in, line)) lines.push_back(line);
   for (size_t k = 0; k < lines.size(); ++k) {
     ++number;
-    const bool last = k + 1 == lines.size();
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(lines[k]);
     } catch (const nlohmann::json::exception&) {
-      if (last && number > 1) break;  // cut short by the interruption
+      if (number > 1) continue;  // a point cut short by a hard stop: it is simply not finished
       throw InputError(path, number, "", "not a JSON line");
     }
     if (number == 1) {
@@ -71,7 +79,6 @@ std::vector<RegionSample> loadRegionJournal(const std::string& dir, const nlohma
     try {
       samples.push_back(RegionSample::fromJson(j));
     } catch (const std::exception& e) {
-      if (last) break;
       throw InputError(path, number, "", std::string("malformed point: ") + e.what());
     }
   }

@@ -32,7 +32,8 @@ class RegionJournal {
 
 /// Reads the points of DIR/points.jsonl. Throws InputError (flag --resume) when the file is
 /// missing, malformed, or was made with settings other than `settings` (naming the first key
-/// that differs). A last line cut short by an interruption is ignored.
+/// that differs). A line cut short by a hard stop (not valid JSON) is skipped: that point was
+/// not finished.
 std::vector<RegionSample> loadRegionJournal(const std::string& dir, const nlohmann::json& settings);
 
 }  // namespace ejtune
