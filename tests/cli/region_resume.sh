@@ -40,7 +40,8 @@ expect_bad --resume "${BASE[@]}" --x beta:0.1:0.4 --resume "$WORK/nothing-here"
 "$EJTUNE" region "${ARGS[@]}" --out "$WORK/cut" --json > "$WORK/cut.json" 2> "$WORK/cut.err" &
 pid=$!
 for _ in $(seq 1 600); do
-  n=$(grep -c '"simulated"' "$WORK/cut/points.jsonl" 2>/dev/null || true)
+  # The journal's first line is its header; count finished points only.
+  n=$(tail -n +2 "$WORK/cut/points.jsonl" 2>/dev/null | grep -c '"simulated"' || true)
   [[ "${n:-0}" -ge 40 ]] && break
   sleep 0.05
 done
