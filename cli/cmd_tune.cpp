@@ -20,7 +20,7 @@ struct TuneFlags {
   std::optional<int> random;
   std::uint64_t seed = 1;
   int holdout = 4;
-  long evaluations = 1200;
+  long evaluations = 900;
   std::string time_budget, max_horizon;
   unsigned threads = 0;
   bool quiet = false, no_global = false;
@@ -123,7 +123,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--ramp-range", flags->ramp_range, "reference ramp range LO:HI [s] (default 0:3; 0:0 = steps)");
   sub->add_option("--threshold-range", flags->threshold_range, "velocity threshold range [rad/s] (default 1e-3:1)");
   sub->add_option("--min-dwell-range", flags->min_dwell_range, "minimum dwell range [s] (default 0.1:3)");
-  sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 1200)");
+  sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 900)");
   sub->add_option("--time-budget", flags->time_budget, "stage 2's budget in CPU seconds, all threads (default 56, ≈ 28 s on 2 cores)");
   sub->add_option("--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");

@@ -345,14 +345,22 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
               << (misled ? "; no point converges everywhere: the surrogate misleads" : "")
               << (result.global_used ? "; driver B searches globally" : "") << "\n";
 
-  Driver a = make("subplex", starts_a.front());
-  Driver b = make(result.global_used ? "crs2+subplex" : "subplex", result.global_used ? first : starts_b.front());
+  Driver a = make("A: subplex", starts_a.front());
+  Driver b = make(result.global_used ? "B: crs2+subplex" : "B: subplex", result.global_used ? first : starts_b.front());
+  // Breadth before depth: a Subplex search gets within ~1 % of where it ends in its first ~100
+  // evaluations and spends the rest polishing, so each basin gets a third of the budget and what
+  // is left polishes the best point found.
   auto local = [&](Driver& d, const std::vector<std::size_t>& starts, long evaluations) {
     const long end = d.report.evaluations + evaluations;
+    const long per_start = std::max(1L, evaluations / 3);
     for (std::size_t k : starts) {
       if (d.report.evaluations >= end) break;
-      d.run(nlopt::LN_SBPLX, encoding.encode(grid[k]), end - d.report.evaluations);
-      if (d.report.stop == "time budget") break;
+      d.run(nlopt::LN_SBPLX, encoding.encode(grid[k]), std::min(per_start, end - d.report.evaluations));
+      if (d.report.stop == "time budget") return;
+    }
+    if (d.report.evaluations < end) {
+      d.run(nlopt::LN_SBPLX, d.best_z, end - d.report.evaluations);
+      d.report.stop += " (polish)";
     }
   };
   auto timed = [](Driver& d, auto body) {

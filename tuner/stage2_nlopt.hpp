@@ -33,7 +33,7 @@ struct Stage2Options {
   SearchBounds bounds;                 ///< resolved (strict mode: K_P' lower bound already raised)
   UpdateTrigger::Kind trigger = UpdateTrigger::Kind::timer;
   RunSettings run;                     ///< tolerance, torque limit, integrator; max_horizon caps a run
-  long evaluations = 1200;             ///< per driver (the main, reproducible budget)
+  long evaluations = 900;              ///< per driver (the main, reproducible budget)
   /// Guard over both drivers in process CPU time, so that a loaded machine stops the search at
   /// the same point as an idle one (≈ half of it in wall time on 2 free cores).
   double max_cpu_seconds = 64.0;

@@ -45,7 +45,7 @@ struct TuneOptions {
   double kp_margin = 1e-3;                ///< strict: K_P ≥ α (1 + this) and β ≤ β_max (1 − this)
   int stage1_starts = 3;
   double stage1_seconds = 3.0;            ///< Ipopt CPU budget, all starts
-  long stage2_evaluations = 1200;         ///< per NLopt driver
+  long stage2_evaluations = 900;          ///< per NLopt driver
   int scan_periods = 12;                  ///< stage 2's scan: periods ...
   int scan_ramps = 7;                     ///< ... and ramps
   double stage2_cpu_seconds = 56.0;       ///< stage 2's guard in process CPU time (≈ 28 s on 2 cores)
