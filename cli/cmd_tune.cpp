@@ -117,8 +117,8 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--model", flags->model, "reduced|complete (default reduced)");
   sub->add_option("--alpha", flags->alpha, "use this α (an upper bound) instead of computing a certified one");
   sub->add_option("--surrogate", flags->surrogate, "stage 1 model: dwell|settle (default dwell)");
-  sub->add_option("--kp-range", flags->kp_range, "K_P/β range LO:HI [Nm/rad] (default 0.01 min K : 20 max K)");
-  sub->add_option("--kd-range", flags->kd_range, "K_D range LO:HI (default (0.01 : 100)·√(max K max B))");
+  sub->add_option("--kp-range", flags->kp_range, "K_P/β range LO:HI, every joint [Nm/rad] (default per joint 0.01 K_i : 4 K_i)");
+  sub->add_option("--kd-range", flags->kd_range, "K_D range LO:HI, every joint (default per joint (0.01 : 100)·√(K_i B_i))");
   sub->add_option("--period-range", flags->period_range, "timer period range LO:HI [s] (default 0.3:6)");
   sub->add_option("--ramp-range", flags->ramp_range, "reference ramp range LO:HI [s] (default 0:3; 0:0 = steps)");
   sub->add_option("--threshold-range", flags->threshold_range, "velocity threshold range [rad/s] (default 1e-3:1)");

@@ -19,11 +19,24 @@ void check(const Range& r, const std::string& name, bool positive) {
 SearchBounds resolveBounds(const SearchBounds& given, const Eigen::VectorXd& stiffness,
                            const Eigen::VectorXd& rotor_inertia) {
   SearchBounds b = given;
-  if (!b.kp_over_beta) b.kp_over_beta = Range{0.01 * stiffness.minCoeff(), 20.0 * stiffness.maxCoeff()};
-  const double scale = std::sqrt(stiffness.maxCoeff() * rotor_inertia.maxCoeff());  // motor-side damping scale
-  if (!b.kd) b.kd = Range{0.01 * scale, 100.0 * scale};
-  check(*b.kp_over_beta, "--kp-range", true);
-  check(*b.kd, "--kd-range", true);
+  const int n = static_cast<int>(stiffness.size());
+  if (b.kp_over_beta) {
+    check(*b.kp_over_beta, "--kp-range", true);
+    b.kp_lower = Eigen::VectorXd::Constant(n, b.kp_over_beta->lower);
+    b.kp_upper = Eigen::VectorXd::Constant(n, b.kp_over_beta->upper);
+  } else {
+    b.kp_lower = 0.01 * stiffness;
+    b.kp_upper = 4.0 * stiffness;
+  }
+  if (b.kd) {
+    check(*b.kd, "--kd-range", true);
+    b.kd_lower = Eigen::VectorXd::Constant(n, b.kd->lower);
+    b.kd_upper = Eigen::VectorXd::Constant(n, b.kd->upper);
+  } else {
+    const Eigen::VectorXd scale = stiffness.cwiseProduct(rotor_inertia).cwiseSqrt();  // motor-side damping scale
+    b.kd_lower = 0.01 * scale;
+    b.kd_upper = 100.0 * scale;
+  }
   check(b.period, "--period-range", true);
   check(b.ramp, "--ramp-range", false);
   check(b.threshold, "--threshold-range", true);

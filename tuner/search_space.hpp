@@ -18,18 +18,22 @@ struct Range {
   bool contains(double v) const { return v >= lower && v <= upper; }
 };
 
-/// Bounds of the search. Empty optionals get defaults from the arm (defaultBounds).
+/// Bounds of the search. The per-joint K_P/β and K_D ranges come from the arm unless given
+/// (resolveBounds): a motor loop much stiffer than its joint spring gains nothing but torque and
+/// integration cost, and one much softer cannot hold the arm.
 struct SearchBounds {
-  std::optional<Range> kp_over_beta;  ///< K_P/β per joint [Nm/rad]; default [0.01 min K, 20 max K]
-  std::optional<Range> kd;            ///< K_D [Nm s/rad]; default [0.01, 100] · √(max K · max B)
+  std::optional<Range> kp_over_beta;  ///< K_P/β, every joint [Nm/rad]; default per joint [0.01 K_i, 4 K_i]
+  std::optional<Range> kd;            ///< K_D, every joint [Nm s/rad]; default per joint [0.01, 100] √(K_i B_i)
+  Eigen::VectorXd kp_lower, kp_upper; ///< resolved K_P/β bounds per joint
+  Eigen::VectorXd kd_lower, kd_upper; ///< resolved K_D bounds per joint
   Range period{0.3, 6.0};             ///< T [s]
   Range ramp{0.0, 3.0};               ///< S [s]
   Range threshold{1e-3, 1.0};         ///< velocity threshold on ‖θ̇‖ [rad/s] (either, velocity)
   Range min_dwell{0.1, 3.0};          ///< minimum dwell [s] (either, velocity)
 };
 
-/// Fills the defaults from K and B and checks every range (lower ≤ upper, positive where needed).
-/// Throws InputError naming `flag_prefix` + the field.
+/// Fills the per-joint bounds from the ranges or from K and B, and checks every range (lower ≤
+/// upper, positive where needed). Throws InputError naming the flag.
 SearchBounds resolveBounds(const SearchBounds& given, const Eigen::VectorXd& stiffness,
                            const Eigen::VectorXd& rotor_inertia);
 
@@ -41,9 +45,9 @@ struct Candidate {
   double ramp = 0.0;
 };
 
-/// K_P, β (and γ) from K_P': β = α (1 + margin)/min K_P' makes (b) hold with that margin and is
-/// the smallest β that does (ρ_bound falls with β), K_P = β K_P'. γ: the best one for K, chosen
-/// by the conditions code. α must be positive.
+/// K_P and β from K_P': β = α (1 + margin)/min K_P' makes (b) hold with that margin and is the
+/// smallest β that does (ρ_bound falls with β), K_P = β K_P'. γ is left to the conditions code
+/// (the best γ for K). α must be positive.
 GainSet splitGains(const Candidate& candidate, double alpha, double kp_margin);
 
 /// The candidate of a gain set: K_P' = K_P/β.

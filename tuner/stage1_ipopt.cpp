@@ -45,8 +45,8 @@ class Stage1Nlp final : public Ipopt::TNLP {
     lower_.assign(L_.size(), 0.0);
     upper_.assign(L_.size(), 0.0);
     for (int i = 0; i < n; ++i) {
-      lower_[L_.kd(i)] = std::log(b.kd->lower);
-      upper_[L_.kd(i)] = std::log(b.kd->upper);
+      lower_[L_.kd(i)] = std::log(b.kd_lower[i]);
+      upper_[L_.kd(i)] = std::log(b.kd_upper[i]);
     }
     if (o_.strict) {
       const double gamma_max = gammaMax(o_.stiffness, o_.alpha);
@@ -57,14 +57,14 @@ class Stage1Nlp final : public Ipopt::TNLP {
       upper_[L_.gamma()] = gamma_max * (1.0 - kGammaMargin);
       for (int i = 0; i < n; ++i) {
         lower_[L_.kp(i)] = std::log(o_.alpha * (1.0 + kKpMargin));
-        upper_[L_.kp(i)] = std::log(b.kp_over_beta->upper * beta_max);
+        upper_[L_.kp(i)] = std::log(b.kp_upper[i] * beta_max);
       }
     } else {  // β = 1 and γ unused: x holds ln K_P' directly
       lower_[L_.beta()] = upper_[L_.beta()] = 0.0;
       lower_[L_.gamma()] = upper_[L_.gamma()] = 3.0;
       for (int i = 0; i < n; ++i) {
-        lower_[L_.kp(i)] = std::log(b.kp_over_beta->lower);
-        upper_[L_.kp(i)] = std::log(b.kp_over_beta->upper);
+        lower_[L_.kp(i)] = std::log(b.kp_lower[i]);
+        upper_[L_.kp(i)] = std::log(b.kp_upper[i]);
       }
     }
     if (surrogate_.kind() == SurrogateKind::dwell) {
@@ -100,8 +100,8 @@ class Stage1Nlp final : public Ipopt::TNLP {
       g_l[row] = kBetaMargin, g_u[row++] = kInf;
     }
     for (int i = 0; i < L_.n; ++i) {  // ln K_P' = ln K_P − ln β within the K_P' range
-      g_l[row] = std::log(o_.bounds.kp_over_beta->lower);
-      g_u[row++] = std::log(o_.bounds.kp_over_beta->upper);
+      g_l[row] = std::log(o_.bounds.kp_lower[i]);
+      g_u[row++] = std::log(o_.bounds.kp_upper[i]);
     }
     return row == m;
   }
@@ -117,17 +117,17 @@ class Stage1Nlp final : public Ipopt::TNLP {
   }
 
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    // Forward differences: half the cost of central ones, and error O(h) ≈ 1e-6 relative is far
+    // below what the line search resolves.
     std::vector<double> y(x, x + n);
+    const double center = objective(x);
     for (int k = 0; k < n; ++k) {
       grad[k] = 0.0;
       if (lower_[k] == upper_[k]) continue;
       const double h = 1e-6 * std::max(1.0, std::abs(y[k]));
-      y[k] = x[k] + h;
-      const double plus = objective(y.data());
-      y[k] = x[k] - h;
-      const double minus = objective(y.data());
+      y[k] = x[k] + h <= upper_[k] ? x[k] + h : x[k] - h;
+      grad[k] = (objective(y.data()) - center) / (y[k] - x[k]);
       y[k] = x[k];
-      grad[k] = (plus - minus) / (2.0 * h);
     }
     return true;
   }
@@ -251,11 +251,11 @@ std::vector<std::vector<double>> startPoints(const Surrogate& surrogate, const S
         for (double ramp : {0.0, 1.0}) {
           if (!o.with_ramp && ramp > 0.0) continue;
           SurrogateGains g;
-          g.kp_over_beta = (c * o.stiffness).cwiseMax(b.kp_over_beta->lower).cwiseMin(b.kp_over_beta->upper);
+          g.kp_over_beta = (c * o.stiffness).cwiseMax(b.kp_lower).cwiseMin(b.kp_upper);
           if (o.strict)  // (b) and (d) together need K_P' > α/β_max
             g.kp_over_beta = g.kp_over_beta.cwiseMax(o.alpha * 1.01 / (0.98 * betaMax(gamma0)));
           g.kd = (2.0 * zeta * (g.kp_over_beta.cwiseProduct(o.rotor_inertia)).cwiseSqrt())
-                     .cwiseMax(b.kd->lower).cwiseMin(b.kd->upper);
+                     .cwiseMax(b.kd_lower).cwiseMin(b.kd_upper);
           g.period = std::clamp(period, b.period.lower, b.period.upper);
           g.ramp = std::clamp(ramp, b.ramp.lower, b.ramp.upper);
           if (surrogate.kind() == SurrogateKind::settle) g.period = surrogate.settlePeriod(g);
@@ -319,7 +319,8 @@ Stage1Result runStage1(const Surrogate& surrogate, const Stage1Options& options)
     app->Options()->SetIntegerValue("max_iter", options.max_iterations);
     app->Options()->SetNumericValue("tol", 1e-6);
     app->Options()->SetNumericValue("acceptable_tol", 1e-4);
-    app->Options()->SetNumericValue("max_cpu_time", std::max(0.1, options.max_seconds / starts.size()));
+    // The iteration limit is the budget (reproducible); CPU time is only a guard.
+    app->Options()->SetNumericValue("max_cpu_time", std::max(0.5, 3.0 * options.max_seconds / starts.size()));
     if (app->Initialize() != Ipopt::Solve_Succeeded) {
       result.statuses.push_back("initialization failed");
       continue;

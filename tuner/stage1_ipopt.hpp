@@ -4,8 +4,9 @@
 //   among splits of the same K_P/β, the one with the best a-priori bound),
 // and in strict mode (a)–(d) are inequality constraints on their margins (analysis/conditions).
 // In relaxed mode β and γ are fixed (β = 1: x holds K_P' = K_P/β directly). The settle model
-// fixes T (it sets the period itself). Gradients and the constraint Jacobian are central
-// differences of these smooth functions; the Hessian is Ipopt's limited-memory approximation.
+// fixes T (it sets the period itself). The gradient is a forward difference and the constraint
+// Jacobian a central one of these smooth functions; the Hessian is Ipopt's limited-memory
+// approximation. The budget is the iteration limit (reproducible); CPU time only guards it.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -26,7 +27,7 @@ struct Stage1Options {
   bool with_ramp = true;            ///< S is a variable (else fixed at bounds.ramp.lower)
   int starts = 3;                   ///< Ipopt runs, from the best points of a coarse grid
   int max_iterations = 50;          ///< per Ipopt run
-  double max_seconds = 3.0;         ///< all runs together (CPU)
+  double max_seconds = 3.0;         ///< all runs together (CPU); a guard at 3× this stops a run
   bool progress = false;
 };
 

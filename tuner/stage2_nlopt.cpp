@@ -27,8 +27,8 @@ double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_P
 class Encoding {
  public:
   Encoding(int n, const SearchBounds& b, UpdateTrigger::Kind trigger) : n_(n), b_(b), trigger_(trigger) {
-    for (int i = 0; i < n; ++i) add(std::log(b.kp_over_beta->lower), std::log(b.kp_over_beta->upper), 0.3);
-    for (int i = 0; i < n; ++i) add(std::log(b.kd->lower), std::log(b.kd->upper), 0.3);
+    for (int i = 0; i < n; ++i) add(std::log(b.kp_lower[i]), std::log(b.kp_upper[i]), 0.3);
+    for (int i = 0; i < n; ++i) add(std::log(b.kd_lower[i]), std::log(b.kd_upper[i]), 0.3);
     if (trigger != UpdateTrigger::Kind::velocity && b.period.upper > b.period.lower) period_ = add(std::log(b.period.lower), std::log(b.period.upper), 0.15);
     if (b.ramp.upper > b.ramp.lower) ramp_ = add(b.ramp.lower, b.ramp.upper, 0.3);
     if (trigger != UpdateTrigger::Kind::timer && b.threshold.upper > b.threshold.lower)
@@ -276,13 +276,21 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   {
     std::vector<double> periods{start.trigger.period}, ramps{start.ramp};
     const Range& T = options.bounds.period;
+    // At most ~scan_runs simulations: with many scenarios the grid thins out evenly.
+    int scan_periods = options.scan_periods, scan_ramps = options.scan_ramps;
+    const double runs = static_cast<double>(scan_periods) * scan_ramps * scenarios.size();
+    if (runs > options.scan_runs) {
+      const double f = std::sqrt(options.scan_runs / runs);
+      scan_periods = std::max(3, static_cast<int>(std::lround(scan_periods * f)));
+      scan_ramps = std::max(2, static_cast<int>(std::lround(scan_ramps * f)));
+    }
     if (options.trigger != UpdateTrigger::Kind::velocity)
-      for (int k = 0; k < options.scan_periods && T.upper > T.lower; ++k)
-        periods.push_back(T.lower * std::pow(T.upper / T.lower, k / std::max(1.0, options.scan_periods - 1.0)));
+      for (int k = 0; k < scan_periods && T.upper > T.lower; ++k)
+        periods.push_back(T.lower * std::pow(T.upper / T.lower, k / std::max(1.0, scan_periods - 1.0)));
     if (options.bounds.ramp.upper > options.bounds.ramp.lower) {
       int taken = 0;
       for (double s : {0.0, 0.3, 0.6, 1.0, 1.5, 2.0, 3.0})
-        if (options.bounds.ramp.contains(s) && taken++ < options.scan_ramps) ramps.push_back(s);
+        if (options.bounds.ramp.contains(s) && taken++ < scan_ramps) ramps.push_back(s);
     }
     for (double period : periods)
       for (double ramp : ramps) {

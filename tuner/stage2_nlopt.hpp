@@ -42,6 +42,7 @@ struct Stage2Options {
   double predicted_time = 10.0;        ///< stage 1's prediction [s]: sets the scan's horizon
   int scan_periods = 12;               ///< periods of the scan, geometric over the T range
   int scan_ramps = 7;                  ///< ramps of the scan: the first of 0, 0.3, 0.6, 1, 1.5, 2, 3 s in range
+  double scan_runs = 260.0;            ///< simulations the scan may take (candidates × scenarios)
   bool progress = false;
 };
 

@@ -28,9 +28,9 @@ std::string vectorText(const Eigen::VectorXd& v) {
 // A start for stage 2 when stage 1 found nothing: the middle of the motor-loop scales.
 Candidate fallbackCandidate(const Arm& arm, const SearchBounds& b) {
   Candidate c;
-  c.kp_over_beta = arm.drives.stiffness.cwiseMax(b.kp_over_beta->lower).cwiseMin(b.kp_over_beta->upper);
+  c.kp_over_beta = arm.drives.stiffness.cwiseMax(b.kp_lower).cwiseMin(b.kp_upper);
   c.kd = (2.0 * c.kp_over_beta.cwiseProduct(arm.drives.rotor_inertia).cwiseSqrt())
-             .cwiseMax(b.kd->lower).cwiseMin(b.kd->upper);
+             .cwiseMax(b.kd_lower).cwiseMin(b.kd_upper);
   c.trigger.period = std::clamp(1.5, b.period.lower, b.period.upper);
   c.ramp = b.ramp.lower;
   return c;
@@ -106,11 +106,12 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     // (b) K_P > α and (d) β < β_max(γ) together: K_P/β > α/β_max(γ), with margins.
     const double floor = result.alpha * (1.0 + options.kp_margin) /
                          (for_k.beta_max_at_gamma * (1.0 - options.kp_margin));
-    bounds.kp_over_beta->lower = std::max(bounds.kp_over_beta->lower, floor);
-    if (bounds.kp_over_beta->lower > bounds.kp_over_beta->upper) {
+    bounds.kp_lower = bounds.kp_lower.cwiseMax(floor);
+    if ((bounds.kp_lower.array() > bounds.kp_upper.array()).any()) {
       result.feasible = false;
       result.reason = "(b) and (d) need K_P/β > α/β_max = " + std::to_string(floor) +
-                      ", above the K_P/β range's upper end " + std::to_string(bounds.kp_over_beta->upper);
+                      ", above the K_P/β range's upper end " + std::to_string(bounds.kp_upper.minCoeff()) +
+                      " (give a wider --kp-range)";
       return finish(result);
     }
   }
