@@ -3,7 +3,8 @@
 //
 // Methods (each in its own file):
 //   sampling      alpha_sampling.cpp      uniform or Sobol samples: a lower bound
-//   optimization  alpha_optimization.cpp  NLopt DIRECT-L + L-BFGS polish: a better lower bound
+//   optimization  alpha_optimization.cpp  NLopt DIRECT-L, then L-BFGS and BOBYQA polishes from the
+//                                         best samples: a better lower bound and its argmax
 //   certified     alpha_certified.cpp     branch and bound on boxes with a proven bound per box,
 //                                         from the planar structure (alpha_planar.cpp) or from the
 //                                         model's entrywise enclosure of ∂g/∂q
@@ -36,7 +37,7 @@ struct AlphaOptions {
   Sampler sampler = Sampler::sobol;
   double relative_gap = 1e-9; ///< certified: stop when upper − lower ≤ relative_gap · lower
   long max_boxes = 2'000'000; ///< certified: branch-and-bound budget
-  double max_seconds = 60.0;  ///< overall time budget
+  double max_seconds = 8.0;   ///< overall time budget: the bracket found by then is reported, with stop_reason saying so
   bool progress = false;      ///< progress lines on stderr (from 1 s into a run, then every second)
   BoxBound box_bound = BoxBound::automatic;
   int polish_starts = 8;      ///< optimization: local polishes from the best samples
