@@ -7,6 +7,7 @@
 
 #include "analysis/simulation_result.hpp"
 #include "analysis/static_map.hpp"
+#include "model/input_error.hpp"
 
 namespace ejtune {
 
@@ -92,6 +93,11 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     }
   }
 
+  if (!std::isfinite(K.minCoeff() / result.alpha) || !(result.alpha > 0.0))
+    throw InputError(options.alpha ? "--alpha" : arm.source_file, 0, options.alpha ? "--alpha" : "gravity",
+                     "α = " + std::to_string(result.alpha) +
+                         ": no gravity torque to learn (give --alpha to tune the loop anyway)");
+
   // Strict: K alone decides whether any γ, β exist (SPEC §4).
   const ConditionsResult for_k =
       checkConditions(K, {Eigen::VectorXd::Constant(K.size(), 2.0 * result.alpha), K, 0.1}, result.alpha);
@@ -173,13 +179,18 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   {
     // What `ejtune check --gamma γ --qd q_d --q0 q_0` prints for the tuned gains (first scenario).
     CheckOptions check;
-    check.alpha = result.alpha;
+    const bool computed_here = result.alpha_result.has_value();
+    const bool certified = computed_here && result.alpha_result->certified;
+    if (computed_here && !certified)
+      check.alpha_options = options.alpha_options;  // let check compute and judge it, as `ejtune check` does
+    else
+      check.alpha = result.alpha;
     check.conditions.gamma = result.gains.gamma;
     check.q_desired = scenarios.front().qd;
     check.q0 = scenarios.front().q0;
     check.static_map.tolerance = options.tolerance;
     result.check = runCheck(arm, result.gains.gains, check);
-    if (result.alpha_result) {  // α was computed here, not given: say so as check would
+    if (certified) {  // α was computed (and certified) here, not given: say so as check would
       result.check->alpha_source = "computed";
       result.check->alpha_lower = result.alpha_result->lower;
       result.check->alpha_upper = result.alpha_result->upper;
