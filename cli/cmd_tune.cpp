@@ -127,7 +127,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--time-budget", flags->time_budget, "stage 2's budget in CPU seconds, all threads (default 56, ≈ 28 s on 2 cores)");
   sub->add_option("--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
-  sub->add_flag("--no-global", flags->no_global, "skip stage 2's global driver (CRS2)");
+  sub->add_flag("--no-global", flags->no_global, "stage 2 with driver A only (no second basin, no CRS2 global search)");
   sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
