@@ -33,7 +33,7 @@ struct Stage2Options {
   SearchBounds bounds;                 ///< resolved (strict mode: K_P' lower bound already raised)
   UpdateTrigger::Kind trigger = UpdateTrigger::Kind::timer;
   RunSettings run;                     ///< tolerance, torque limit, integrator; max_horizon caps a run
-  long evaluations = 1200;             ///< per driver (the main, reproducible budget)
+  long evaluations = 900;              ///< per driver (the main, reproducible budget)
   /// Guard over both drivers in process CPU time, so that a loaded machine stops the search at
   /// the same point as an idle one (≈ half of it in wall time on 2 free cores).
   double max_cpu_seconds = 64.0;
@@ -42,6 +42,7 @@ struct Stage2Options {
   double predicted_time = 10.0;        ///< stage 1's prediction [s]: sets the scan's horizon
   int scan_periods = 12;               ///< periods of the scan, geometric over the T range
   int scan_ramps = 7;                  ///< ramps of the scan: the first of 0, 0.3, 0.6, 1, 1.5, 2, 3 s in range
+  double scan_runs = 260.0;            ///< simulations the scan may take (candidates × scenarios)
   bool progress = false;
 };
 

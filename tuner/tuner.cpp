@@ -7,6 +7,7 @@
 
 #include "analysis/simulation_result.hpp"
 #include "analysis/static_map.hpp"
+#include "model/input_error.hpp"
 
 namespace ejtune {
 
@@ -28,9 +29,9 @@ std::string vectorText(const Eigen::VectorXd& v) {
 // A start for stage 2 when stage 1 found nothing: the middle of the motor-loop scales.
 Candidate fallbackCandidate(const Arm& arm, const SearchBounds& b) {
   Candidate c;
-  c.kp_over_beta = arm.drives.stiffness.cwiseMax(b.kp_over_beta->lower).cwiseMin(b.kp_over_beta->upper);
+  c.kp_over_beta = arm.drives.stiffness.cwiseMax(b.kp_lower).cwiseMin(b.kp_upper);
   c.kd = (2.0 * c.kp_over_beta.cwiseProduct(arm.drives.rotor_inertia).cwiseSqrt())
-             .cwiseMax(b.kd->lower).cwiseMin(b.kd->upper);
+             .cwiseMax(b.kd_lower).cwiseMin(b.kd_upper);
   c.trigger.period = std::clamp(1.5, b.period.lower, b.period.upper);
   c.ramp = b.ramp.lower;
   return c;
@@ -92,6 +93,11 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     }
   }
 
+  if (!std::isfinite(K.minCoeff() / result.alpha) || !(result.alpha > 0.0))
+    throw InputError(options.alpha ? "--alpha" : arm.source_file, 0, options.alpha ? "--alpha" : "gravity",
+                     "α = " + std::to_string(result.alpha) +
+                         ": no gravity torque to learn (give --alpha to tune the loop anyway)");
+
   // Strict: K alone decides whether any γ, β exist (SPEC §4).
   const ConditionsResult for_k =
       checkConditions(K, {Eigen::VectorXd::Constant(K.size(), 2.0 * result.alpha), K, 0.1}, result.alpha);
@@ -106,11 +112,12 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     // (b) K_P > α and (d) β < β_max(γ) together: K_P/β > α/β_max(γ), with margins.
     const double floor = result.alpha * (1.0 + options.kp_margin) /
                          (for_k.beta_max_at_gamma * (1.0 - options.kp_margin));
-    bounds.kp_over_beta->lower = std::max(bounds.kp_over_beta->lower, floor);
-    if (bounds.kp_over_beta->lower > bounds.kp_over_beta->upper) {
+    bounds.kp_lower = bounds.kp_lower.cwiseMax(floor);
+    if ((bounds.kp_lower.array() > bounds.kp_upper.array()).any()) {
       result.feasible = false;
       result.reason = "(b) and (d) need K_P/β > α/β_max = " + std::to_string(floor) +
-                      ", above the K_P/β range's upper end " + std::to_string(bounds.kp_over_beta->upper);
+                      ", above the K_P/β range's upper end " + std::to_string(bounds.kp_upper.minCoeff()) +
+                      " (give a wider --kp-range)";
       return finish(result);
     }
   }
@@ -172,13 +179,18 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   {
     // What `ejtune check --gamma γ --qd q_d --q0 q_0` prints for the tuned gains (first scenario).
     CheckOptions check;
-    check.alpha = result.alpha;
+    const bool computed_here = result.alpha_result.has_value();
+    const bool certified = computed_here && result.alpha_result->certified;
+    if (computed_here && !certified)
+      check.alpha_options = options.alpha_options;  // let check compute and judge it, as `ejtune check` does
+    else
+      check.alpha = result.alpha;
     check.conditions.gamma = result.gains.gamma;
     check.q_desired = scenarios.front().qd;
     check.q0 = scenarios.front().q0;
     check.static_map.tolerance = options.tolerance;
     result.check = runCheck(arm, result.gains.gains, check);
-    if (result.alpha_result) {  // α was computed here, not given: say so as check would
+    if (certified) {  // α was computed (and certified) here, not given: say so as check would
       result.check->alpha_source = "computed";
       result.check->alpha_lower = result.alpha_result->lower;
       result.check->alpha_upper = result.alpha_result->upper;
