@@ -61,7 +61,16 @@ ejtune_layer(ejtune_analysis analysis)
 ejtune_link(ejtune_analysis ejtune_model Boost::boost NLopt::nlopt Threads::Threads)
 
 ejtune_layer(ejtune_tuner tuner)
-ejtune_link(ejtune_tuner ejtune_analysis PkgConfig::IPOPT)
+ejtune_link(ejtune_tuner ejtune_analysis ${CMAKE_DL_LIBS})
+# Ipopt (with MUMPS, LAPACK, libgfortran) is a plug-in loaded when stage 1 first runs, not a
+# link dependency of ejtune: loading it costs every process ~4 ms (tuner/dense_nlp.hpp).
+add_library(ejtune_ipopt MODULE ${CMAKE_SOURCE_DIR}/tuner/ipopt/ipopt_plugin.cpp)
+target_include_directories(ejtune_ipopt PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(ejtune_ipopt PRIVATE PkgConfig::IPOPT)
+set_target_properties(ejtune_ipopt PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_compile_definitions(ejtune_tuner PRIVATE
+  EJTUNE_IPOPT_PLUGIN_BUILD_PATH="$<TARGET_FILE:ejtune_ipopt>")
+add_dependencies(ejtune_tuner ejtune_ipopt)
 
 ejtune_layer(ejtune_reports reports)
 ejtune_link(ejtune_reports ejtune_tuner CGAL::CGAL)

@@ -1,27 +1,22 @@
 #include "tuner/stage1_ipopt.hpp"
 
-#include <coin/IpIpoptApplication.hpp>
-#include <coin/IpTNLP.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
 
 #include "analysis/conditions.hpp"
+#include "tuner/dense_nlp.hpp"
 
 namespace ejtune {
 
 namespace {
 
-using Ipopt::Index;
-using Ipopt::Number;
-
 constexpr double kTieBreak = 1e-3;     // weight of ρ_formula next to ln t_pred
 constexpr double kKpMargin = 1e-3;     // (b): K_P ≥ α (1 + this)
 constexpr double kGammaMargin = 1e-4;  // (a): γ ≤ γ_max (1 − this)
 constexpr double kBetaMargin = 1e-4;   // (d): β ≤ β_max(γ) − this
-constexpr double kInf = 2e19;          // Ipopt's "no bound"
+constexpr double kInf = kNlpInfinity;
 
 // Layout of x.
 struct Layout {
@@ -35,7 +30,7 @@ struct Layout {
   int size() const { return 2 * n + 4; }
 };
 
-class Stage1Nlp final : public Ipopt::TNLP {
+class Stage1Nlp final : public DenseNlp {
  public:
   Stage1Nlp(const Surrogate& surrogate, const Stage1Options& options, std::vector<double> start)
       : surrogate_(surrogate), o_(options), L_{static_cast<int>(options.stiffness.size())},
@@ -78,19 +73,11 @@ class Stage1Nlp final : public Ipopt::TNLP {
     for (int k = 0; k < L_.size(); ++k) start_[k] = std::clamp(start_[k], lower_[k], upper_[k]);
   }
 
-  int constraints() const { return (o_.strict ? 4 : 0) + L_.n; }
+  int variables() const override { return L_.size(); }
+  int constraints() const override { return (o_.strict ? 4 : 0) + L_.n; }
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
-    n = L_.size();
-    m = constraints();
-    nnz_jac_g = n * m;
-    nnz_h_lag = 0;
-    style = C_STYLE;
-    return true;
-  }
-
-  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
-    for (int k = 0; k < n; ++k) x_l[k] = lower_[k], x_u[k] = upper_[k];
+  void bounds(double* x_l, double* x_u, double* g_l, double* g_u) const override {
+    for (int k = 0; k < L_.size(); ++k) x_l[k] = lower_[k], x_u[k] = upper_[k];
     int row = 0;
     if (o_.strict) {
       // Relative margins of (a)–(d) (analysis/conditions), each ≥ a small positive number.
@@ -103,22 +90,19 @@ class Stage1Nlp final : public Ipopt::TNLP {
       g_l[row] = std::log(o_.bounds.kp_lower[i]);
       g_u[row++] = std::log(o_.bounds.kp_upper[i]);
     }
-    return row == m;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
-    if (init_x) std::copy(start_.begin(), start_.end(), x);
-    return true;
-  }
+  void start(double* x) const override { std::copy(start_.begin(), start_.end(), x); }
 
-  bool eval_f(Index n, const Number* x, bool, Number& value) override {
+  bool objective(const double* x, double& value) override {
     value = objective(x);
     return std::isfinite(value);
   }
 
-  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+  bool gradient(const double* x, double* grad) override {
     // Forward differences: half the cost of central ones, and error O(h) ≈ 1e-6 relative is far
     // below what the line search resolves.
+    const int n = L_.size();
     std::vector<double> y(x, x + n);
     const double center = objective(x);
     for (int k = 0; k < n; ++k) {
@@ -132,17 +116,8 @@ class Stage1Nlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    constraintValues(x, g);
-    return true;
-  }
-
-  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* rows, Index* cols, Number* values) override {
-    if (values == nullptr) {
-      for (int r = 0, e = 0; r < m; ++r)
-        for (int c = 0; c < n; ++c, ++e) rows[e] = r, cols[e] = c;
-      return true;
-    }
+  void jacobian(const double* x, double* values) override {  // central differences
+    const int n = L_.size(), m = constraints();
     std::vector<double> y(x, x + n), plus(m), minus(m);
     for (int c = 0; c < n; ++c) {
       const double h = 1e-7 * std::max(1.0, std::abs(y[c]));
@@ -153,21 +128,18 @@ class Stage1Nlp final : public Ipopt::TNLP {
       y[c] = x[c];
       for (int r = 0; r < m; ++r) values[r * n + c] = (plus[r] - minus[r]) / (2.0 * h);
     }
-    return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number*, const Number*,
-                         Index m, const Number* g, const Number*, Number value, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
-    status_ = status;
-    x_final_.assign(x, x + n);
-    value_ = value;
-    std::vector<double> gl(m), gu(m), gv(m);
-    get_bounds_info(n, lower_.data(), upper_.data(), m, gl.data(), gu.data());
-    constraintValues(x, gv.data());
-    feasible_ = true;
-    for (int r = 0; r < m; ++r) feasible_ = feasible_ && gv[r] >= gl[r] - 1e-9 && gv[r] <= gu[r] + 1e-9;
-    for (int k = 0; k < n; ++k) feasible_ = feasible_ && x[k] >= lower_[k] - 1e-12 && x[k] <= upper_[k] + 1e-12;
+  /// Whether x satisfies the bounds and the constraints (Ipopt's end point may not).
+  bool feasible(const std::vector<double>& x) {
+    const int n = L_.size(), m = constraints();
+    std::vector<double> xl(n), xu(n), gl(m), gu(m), gv(m);
+    bounds(xl.data(), xu.data(), gl.data(), gu.data());
+    constraintValues(x.data(), gv.data());
+    bool ok = true;
+    for (int r = 0; r < m; ++r) ok = ok && gv[r] >= gl[r] - 1e-9 && gv[r] <= gu[r] + 1e-9;
+    for (int k = 0; k < n; ++k) ok = ok && x[k] >= xl[k] - 1e-12 && x[k] <= xu[k] + 1e-12;
+    return ok;
   }
 
   SurrogateGains gainsAt(const double* x) const {
@@ -192,7 +164,7 @@ class Stage1Nlp final : public Ipopt::TNLP {
     return value;
   }
 
-  void constraintValues(const double* x, double* g) const {
+  void constraintValues(const double* x, double* g) override {
     int row = 0;
     const int n = L_.n;
     if (o_.strict) {
@@ -208,11 +180,6 @@ class Stage1Nlp final : public Ipopt::TNLP {
     for (int i = 0; i < n; ++i) g[row++] = x[L_.kp(i)] - x[L_.beta()];
   }
 
-  const Layout& layout() const { return L_; }
-  Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
-  std::vector<double> x_final_;
-  double value_ = 0.0;
-  bool feasible_ = false;
   long evaluations_ = 0;
 
  private:
@@ -221,20 +188,6 @@ class Stage1Nlp final : public Ipopt::TNLP {
   Layout L_;
   std::vector<double> start_, lower_, upper_;
 };
-
-std::string statusName(Ipopt::SolverReturn s) {
-  switch (s) {
-    case Ipopt::SUCCESS: return "success";
-    case Ipopt::MAXITER_EXCEEDED: return "maximum iterations";
-    case Ipopt::CPUTIME_EXCEEDED: return "time limit";
-    case Ipopt::STOP_AT_TINY_STEP: return "tiny step";
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "acceptable point";
-    case Ipopt::LOCAL_INFEASIBILITY: return "locally infeasible";
-    case Ipopt::RESTORATION_FAILURE: return "restoration failure";
-    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "error in step computation";
-    default: return "status " + std::to_string(static_cast<int>(s));
-  }
-}
 
 // Start points: a coarse grid K_P' = c K, K_D = ζ · 2√(K_P' B) (ζ: damping of the motor loop
 // alone), T, S; the `count` best by the surrogate.
@@ -292,7 +245,7 @@ std::vector<std::vector<double>> startPoints(const Surrogate& surrogate, const S
 }  // namespace
 
 nlohmann::json Stage1Result::toJson() const {
-  return {{"method", "Ipopt (interior point, limited-memory Hessian, central-difference gradients)"},
+  return {{"method", "Ipopt (interior point, limited-memory Hessian, forward-difference gradient, central-difference Jacobian)"},
           {"found", found},
           {"predicted_time", predicted_time},
           {"runs", runs},
@@ -309,43 +262,37 @@ Stage1Result runStage1(const Surrogate& surrogate, const Stage1Options& options)
   auto starts = startPoints(surrogate, options, std::max(1, options.starts), result.evaluations);
   double best = std::numeric_limits<double>::infinity();
   for (const auto& x0 : starts) {
-    Ipopt::SmartPtr<Stage1Nlp> nlp = new Stage1Nlp(surrogate, options, x0);
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    // Nothing may reach stdout (SPEC §8): Debian's Ipopt 3.11 prints its banner unless sb = yes.
-    app->Options()->SetStringValue("sb", "yes");
-    app->Options()->SetIntegerValue("print_level", 0);
-    app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-    app->Options()->SetStringValue("mu_strategy", "adaptive");
-    app->Options()->SetIntegerValue("max_iter", options.max_iterations);
-    app->Options()->SetNumericValue("tol", 1e-6);
-    app->Options()->SetNumericValue("acceptable_tol", 1e-4);
+    Stage1Nlp nlp(surrogate, options, x0);
+    IpoptSettings settings;
+    settings.max_iterations = options.max_iterations;
     // The iteration limit is the budget (reproducible); CPU time is only a guard.
-    app->Options()->SetNumericValue("max_cpu_time", std::max(0.5, 3.0 * options.max_seconds / starts.size()));
-    if (app->Initialize() != Ipopt::Solve_Succeeded) {
-      result.statuses.push_back("initialization failed");
+    settings.max_cpu_seconds = std::max(0.5, 3.0 * options.max_seconds / starts.size());
+    const IpoptOutcome outcome = solveWithIpopt(nlp, settings);
+    if (!outcome.initialized) {
+      result.statuses.push_back(outcome.status);
       continue;
     }
-    app->OptimizeTNLP(nlp);
     ++result.runs;
-    result.evaluations += nlp->evaluations_;
-    result.statuses.push_back(statusName(nlp->status_));
-    if (nlp->x_final_.empty()) continue;
-    const double value = nlp->objective(nlp->x_final_.data());
+    result.evaluations += nlp.evaluations_;
+    result.statuses.push_back(outcome.status);
+    if (outcome.x.empty()) continue;
+    const bool feasible = nlp.feasible(outcome.x);
+    const double value = nlp.objective(outcome.x.data());
     if (options.progress)
-      std::cerr << "tune: stage 1 run " << result.runs << ": " << statusName(nlp->status_) << ", predicted "
-                << std::exp(value) << " s" << (nlp->feasible_ ? "" : " (infeasible end point)") << "\n";
-    if (!nlp->feasible_ || !(value < best)) continue;
+      std::cerr << "tune: stage 1 run " << result.runs << ": " << outcome.status << ", predicted "
+                << std::exp(value) << " s" << (feasible ? "" : " (infeasible end point)") << "\n";
+    if (!feasible || !(value < best)) continue;
     best = value;
     result.found = true;
-    const SurrogateGains g = nlp->gainsAt(nlp->x_final_.data());
+    const SurrogateGains g = nlp.gainsAt(outcome.x.data());
     result.candidate.kp_over_beta = g.kp_over_beta;
     result.candidate.kd = g.kd;
     result.candidate.trigger.kind = UpdateTrigger::Kind::timer;
     result.candidate.trigger.period =
         surrogate.kind() == SurrogateKind::settle ? surrogate.settlePeriod(g) : g.period;
     result.candidate.ramp = g.ramp;
-    result.beta = std::exp(nlp->x_final_[L.beta()]);
-    result.gamma = nlp->x_final_[L.gamma()];
+    result.beta = std::exp(outcome.x[L.beta()]);
+    result.gamma = outcome.x[L.gamma()];
     result.predicted_time = surrogate.objective(g);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
