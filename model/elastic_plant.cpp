@@ -1,6 +1,7 @@
 #include "model/elastic_plant.hpp"
 
 #include "model/input_error.hpp"
+#include "model/spd_solve.hpp"
 
 namespace ejtune {
 
@@ -53,12 +54,12 @@ void ElasticJointPlant::derivatives(const double* x, const double* u, double* dx
   out.head(n_) = qdot;
   out.segment(n_, n_) = thetadot;
   if (model_ == DriveModel::reduced) {
-    out.segment(2 * n_, n_) = Eigen::LLT<MatN>(M).solve(rhs.head(n_));
+    spdSolve(M, rhs.head(n_), out.segment(2 * n_, n_));
     out.tail(n_) = rhs.tail(n_).cwiseQuotient(drives_.rotor_inertia);
   } else {
     Mat2N A(2 * n_, 2 * n_);
     fullInertia(M, A);
-    out.tail(2 * n_) = Eigen::LLT<Mat2N>(A).solve(rhs);
+    spdSolve(A, rhs, out.tail(2 * n_));
   }
 }
 

@@ -40,7 +40,9 @@ TEST(UrdfSimulation, SeedArmAsUrdfRunsTheHighScenarioLikeThePlanarModel) {
   EXPECT_LT((urdf.final_q - planar.final_q).norm(), 1e-8);
   EXPECT_LT((urdf.final_theta - planar.final_theta).norm(), 1e-8);
   EXPECT_EQ(urdf.converged, planar.converged);
-  EXPECT_LT((urdf.peak_torque - planar.peak_torque).norm(), 1e-6);
+  // Both peaks are sampled along two separate adaptive integrations (rtol 1e-9): they agree to
+  // that tolerance relative to their size (about 2000 Nm), with a factor 10 to spare.
+  EXPECT_LT((urdf.peak_torque - planar.peak_torque).norm(), 1e-8 * planar.peak_torque.norm());
 }
 
 TEST(UrdfSimulation, FreeElasticIiwaConservesEnergyOverOneSecond) {
