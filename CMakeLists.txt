@@ -28,7 +28,23 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+# Every shared library costs each process its loading and page faults (issue 2: `simulate` is
+# timed as a whole process). Where Debian ships a static archive of a C library, or of yaml-cpp,
+# link that: GMP and MPFR (through CGAL, used only by `region`) and yaml-cpp.
+find_library(GMP_STATIC NAMES libgmp.a)
+find_library(MPFR_STATIC NAMES libmpfr.a)
+if(GMP_STATIC AND MPFR_STATIC)
+  set(GMP_LIBRARY_RELEASE ${GMP_STATIC} CACHE FILEPATH "GMP, static (CMakeLists.txt)" FORCE)
+  set(GMP_LIBRARY_DEBUG ${GMP_STATIC} CACHE FILEPATH "GMP, static (CMakeLists.txt)" FORCE)
+  set(MPFR_LIBRARIES ${MPFR_STATIC} CACHE FILEPATH "MPFR, static (CMakeLists.txt)" FORCE)
+endif()
 find_package(CGAL REQUIRED)
+find_library(YAML_CPP_STATIC NAMES libyaml-cpp.a)
+if(YAML_CPP_STATIC)
+  set(EJTUNE_YAML ${YAML_CPP_STATIC})
+else()
+  set(EJTUNE_YAML yaml-cpp)
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # GCC 12 -Wrestrict: false positives in std::string
 
@@ -55,7 +71,7 @@ function(ejtune_link name)
 endfunction()
 
 ejtune_layer(ejtune_model model)
-ejtune_link(ejtune_model Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
+ejtune_link(ejtune_model Eigen3::Eigen ${EJTUNE_YAML} nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
 
 ejtune_layer(ejtune_analysis analysis)
 ejtune_link(ejtune_analysis ejtune_model Boost::boost NLopt::nlopt Threads::Threads)

@@ -16,32 +16,34 @@ namespace ejtune {
 namespace detail {
 
 // Cholesky–Crout, column by column: L_jj = √(A_jj − Σ_{k<j} L_jk²),
-// L_ij = (A_ij − Σ_{k<j} L_ik L_jk) / L_jj for i > j; then L y = b and Lᵀ x = y.
+// L_ij = (A_ij − Σ_{k<j} L_ik L_jk) / L_jj for i > j; then L y = b and Lᵀ x = y (in place).
 template <int S, class Mat, class Vec, class Out>
 void choleskySolveFixed(const Mat& A, const Vec& b, Out&& x) {
-  double L[S][S];
+  // Locals only (no aliasing with A, b or x), and 1/L_jj once: square roots and divisions are
+  // the long-latency steps of this dependency chain.
+  double L[S][S], inverse[S];
   for (int j = 0; j < S; ++j) {
     double d = A(j, j);
     for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-    L[j][j] = std::sqrt(d);
-    const double inverse = 1.0 / L[j][j];
+    inverse[j] = 1.0 / std::sqrt(d);
     for (int i = j + 1; i < S; ++i) {
       double v = A(i, j);
       for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
-      L[i][j] = v * inverse;
+      L[i][j] = v * inverse[j];
     }
   }
   double y[S];
   for (int i = 0; i < S; ++i) {
     double v = b[i];
     for (int k = 0; k < i; ++k) v -= L[i][k] * y[k];
-    y[i] = v / L[i][i];
+    y[i] = v * inverse[i];
   }
   for (int i = S - 1; i >= 0; --i) {
     double v = y[i];
-    for (int k = i + 1; k < S; ++k) v -= L[k][i] * x[k];
-    x[i] = v / L[i][i];
+    for (int k = i + 1; k < S; ++k) v -= L[k][i] * y[k];
+    y[i] = v * inverse[i];
   }
+  for (int i = 0; i < S; ++i) x[i] = y[i];
 }
 
 }  // namespace detail
