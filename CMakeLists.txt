@@ -71,19 +71,27 @@ function(ejtune_link name)
 endfunction()
 
 ejtune_layer(ejtune_model model)
-ejtune_link(ejtune_model Eigen3::Eigen ${EJTUNE_YAML} nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
+ejtune_link(ejtune_model Eigen3::Eigen ${EJTUNE_YAML} nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+
+# Plug-ins (model/plugin.hpp): libraries that only some commands need, loaded when first used
+# rather than linked into every ejtune process. urdfdom reads `kind: urdf` arms; Ipopt (with
+# MUMPS, LAPACK, libgfortran) is stage 1 of `tune` — linked, it cost each process ~4 ms.
+function(ejtune_plugin target source)
+  add_library(${target} MODULE ${CMAKE_SOURCE_DIR}/${source})
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE ${ARGN})
+  set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endfunction()
+ejtune_plugin(ejtune_urdfdom model/urdfdom/urdf_plugin.cpp PkgConfig::URDFDOM)
+ejtune_plugin(ejtune_ipopt tuner/ipopt/ipopt_plugin.cpp PkgConfig::IPOPT)
+target_compile_definitions(ejtune_model PRIVATE EJTUNE_URDF_PLUGIN_BUILD_PATH="$<TARGET_FILE:ejtune_urdfdom>")
+add_dependencies(ejtune_model ejtune_urdfdom)
 
 ejtune_layer(ejtune_analysis analysis)
 ejtune_link(ejtune_analysis ejtune_model Boost::boost NLopt::nlopt Threads::Threads)
 
 ejtune_layer(ejtune_tuner tuner)
-ejtune_link(ejtune_tuner ejtune_analysis ${CMAKE_DL_LIBS})
-# Ipopt (with MUMPS, LAPACK, libgfortran) is a plug-in loaded when stage 1 first runs, not a
-# link dependency of ejtune: loading it costs every process ~4 ms (tuner/dense_nlp.hpp).
-add_library(ejtune_ipopt MODULE ${CMAKE_SOURCE_DIR}/tuner/ipopt/ipopt_plugin.cpp)
-target_include_directories(ejtune_ipopt PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(ejtune_ipopt PRIVATE PkgConfig::IPOPT)
-set_target_properties(ejtune_ipopt PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+ejtune_link(ejtune_tuner ejtune_analysis)
 target_compile_definitions(ejtune_tuner PRIVATE
   EJTUNE_IPOPT_PLUGIN_BUILD_PATH="$<TARGET_FILE:ejtune_ipopt>")
 add_dependencies(ejtune_tuner ejtune_ipopt)

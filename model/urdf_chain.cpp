@@ -1,10 +1,7 @@
 // URDF → SpatialChain (SPEC §1): walk from the root link, merging every link attached by fixed
 // joints into the body it hangs from, and following the one revolute (or continuous) joint that
-// leaves each body. Parsing is urdfdom's; its console messages are captured for our error text.
+// leaves each body. Parsing is urdfdom's (urdf_document.hpp); its messages make our error text.
 #include "model/urdf_chain.hpp"
-
-#include <console_bridge/console.h>
-#include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
 #include <fstream>
@@ -14,21 +11,11 @@
 
 #include "model/input_error.hpp"
 #include "model/spatial_arm.hpp"
+#include "model/urdf_document.hpp"
 
 namespace ejtune {
 
 namespace {
-
-// Collects urdfdom's error and warning lines while it parses, instead of printing them.
-class CapturedConsole : public console_bridge::OutputHandler {
- public:
-  CapturedConsole() { console_bridge::useOutputHandler(this); }
-  ~CapturedConsole() override { console_bridge::restorePreviousOutputHandler(); }
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
-  }
-  std::string messages;
-};
 
 // A rigid transform: x_parent = rotation · x_child + translation.
 struct Placement {
@@ -39,11 +26,11 @@ struct Placement {
   }
 };
 
-Placement fromPose(const urdf::Pose& pose) {
-  const auto& r = pose.rotation;
+Placement fromPose(const UrdfPose& pose) {
+  const auto& r = pose.quaternion;  // w, x, y, z
   Placement p;
-  p.rotation = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
-  p.translation = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  p.rotation = Eigen::Quaterniond(r[0], r[1], r[2], r[3]).normalized().toRotationMatrix();
+  p.translation = Eigen::Vector3d(pose.position[0], pose.position[1], pose.position[2]);
   return p;
 }
 
@@ -62,9 +49,9 @@ class ChainBuilder {
 
   // Adds a link's inertial (given in its own frame, placed by `where` in the body frame) to the
   // body that one joint moves.
-  void addInertial(const urdf::Link& link, const Placement& where, SpatialJointDescription& body) {
+  void addInertial(const UrdfLink& link, const Placement& where, SpatialJointDescription& body) {
     if (!link.inertial) return;
-    const urdf::Inertial& in = *link.inertial;
+    const UrdfInertial& in = *link.inertial;
     if (!std::isfinite(in.mass) || in.mass < 0.0)
       fail("link '" + link.name + "' has a negative or non-finite mass");
     if (in.mass == 0.0) return;
@@ -86,49 +73,50 @@ class ChainBuilder {
     body.mass = total;
   }
 
-  UrdfChainInfo build(const urdf::ModelInterface& model, double gravity,
-                      const std::vector<double>& rotor_mass) {
-    urdf::LinkConstSharedPtr root = model.getRoot();
-    if (!root) fail("has no root link");
+  UrdfChainInfo build(const UrdfDocument& model, double gravity, const std::vector<double>& rotor_mass) {
+    const int root = model.root;
+    if (root < 0) fail("has no root link");
     std::vector<SpatialJointDescription> joints;
     std::vector<double> lower, upper;
     std::vector<bool> limited;
 
     // Each pass collects one rigid group (a moving link and everything fixed to it) and finds
     // the single moving joint that leaves it.
-    urdf::LinkConstSharedPtr group_root = root;
+    int group_root = root;
     int body = -1;  // index of the joint that moves the current group; −1 in the fixed base
     for (;;) {
       struct Pending {
-        urdf::LinkConstSharedPtr link;
+        int link;
         Placement where;
       };
       std::vector<Pending> stack{{group_root, Placement{}}};
-      const urdf::Joint* next = nullptr;
+      const UrdfJoint* next = nullptr;
       Placement next_where;
       while (!stack.empty()) {
         const Pending p = stack.back();
         stack.pop_back();
-        if (body >= 0) addInertial(*p.link, p.where, joints[body]);
-        for (const auto& joint : p.link->child_joints) {
-          const Placement origin = p.where.then(fromPose(joint->parent_to_joint_origin_transform));
-          const urdf::LinkConstSharedPtr child = model.getLink(joint->child_link_name);
-          if (!child) fail("joint '" + joint->name + "' names a missing child link");
-          switch (joint->type) {
-            case urdf::Joint::FIXED:
+        const UrdfLink& link = model.links[p.link];
+        if (body >= 0) addInertial(link, p.where, joints[body]);
+        for (const int j : link.child_joints) {
+          const UrdfJoint& joint = model.joints[j];
+          const Placement origin = p.where.then(fromPose(joint.origin));
+          const int child = model.link(joint.child);
+          if (child < 0) fail("joint '" + joint.name + "' names a missing child link");
+          switch (joint.type) {
+            case UrdfJoint::Type::fixed:
               stack.push_back({child, origin});
               break;
-            case urdf::Joint::REVOLUTE:
-            case urdf::Joint::CONTINUOUS:
-              if (joint->mimic) fail("joint '" + joint->name + "' mimics another joint; a serial chain of independent joints is needed");
+            case UrdfJoint::Type::revolute:
+            case UrdfJoint::Type::continuous:
+              if (joint.mimic) fail("joint '" + joint.name + "' mimics another joint; a serial chain of independent joints is needed");
               if (next != nullptr)
-                fail("not a serial chain: joints '" + next->name + "' and '" + joint->name +
-                     "' both leave link '" + p.link->name + "' (or links fixed to it)");
-              next = joint.get();
+                fail("not a serial chain: joints '" + next->name + "' and '" + joint.name +
+                     "' both leave link '" + link.name + "' (or links fixed to it)");
+              next = &joint;
               next_where = origin;
               break;
             default:
-              fail("joint '" + joint->name + "' is of type " + typeName(joint->type) +
+              fail("joint '" + joint.name + "' is of type " + typeName(joint.type) +
                    "; only revolute and continuous joints are supported (fixed joints are merged)");
           }
         }
@@ -140,16 +128,16 @@ class ChainBuilder {
       d.name = next->name;
       d.origin_rotation = next_where.rotation;
       d.origin_translation = next_where.translation;
-      d.axis = Eigen::Vector3d(next->axis.x, next->axis.y, next->axis.z);
+      d.axis = Eigen::Vector3d(next->axis[0], next->axis[1], next->axis[2]);
       if (!(d.axis.norm() > 1e-12) || !d.axis.allFinite()) fail("joint '" + next->name + "' has a zero axis");
       d.axis.normalize();
       double lo = -std::numeric_limits<double>::infinity();
       double hi = std::numeric_limits<double>::infinity();
-      const bool has_limit = next->type == urdf::Joint::REVOLUTE;
+      const bool has_limit = next->type == UrdfJoint::Type::revolute;
       if (has_limit) {
-        if (!next->limits) fail("revolute joint '" + next->name + "' has no <limit>");
-        lo = next->limits->lower;
-        hi = next->limits->upper;
+        if (!next->has_limit) fail("revolute joint '" + next->name + "' has no <limit>");
+        lo = next->lower;
+        hi = next->upper;
         if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi))
           fail("revolute joint '" + next->name + "' needs finite limits with lower < upper");
       }
@@ -158,7 +146,7 @@ class ChainBuilder {
       upper.push_back(hi);
       limited.push_back(has_limit);
       body = static_cast<int>(joints.size()) - 1;
-      group_root = model.getLink(next->child_link_name);
+      group_root = model.link(next->child);
     }
     if (joints.empty()) fail("has no revolute or continuous joint");
     if (!rotor_mass.empty() && rotor_mass.size() != joints.size())
@@ -184,11 +172,11 @@ class ChainBuilder {
   }
 
  private:
-  static std::string typeName(int type) {
+  static std::string typeName(UrdfJoint::Type type) {
     switch (type) {
-      case urdf::Joint::PRISMATIC: return "prismatic";
-      case urdf::Joint::FLOATING: return "floating";
-      case urdf::Joint::PLANAR: return "planar";
+      case UrdfJoint::Type::prismatic: return "prismatic";
+      case UrdfJoint::Type::floating: return "floating";
+      case UrdfJoint::Type::planar: return "planar";
       default: return "unknown";
     }
   }
@@ -207,19 +195,11 @@ UrdfChainInfo loadUrdfChain(const std::string& urdf_path, double gravity,
   std::stringstream text;
   text << in.rdbuf();
 
-  urdf::ModelInterfaceSharedPtr model;
-  std::string messages;
-  {
-    CapturedConsole console;
-    try {
-      model = urdf::parseURDF(text.str());
-    } catch (const std::exception& e) {
-      console.messages += (console.messages.empty() ? "" : "; ") + std::string(e.what());
-    }
-    messages = console.messages;
-  }
-  if (!model) builder.fail("not a valid URDF" + (messages.empty() ? std::string() : ": " + messages));
-  return builder.build(*model, gravity, rotor_mass);
+  // A missing plug-in is an installation problem, not bad input: its runtime_error goes up as is.
+  const UrdfDocument model = parseUrdf(text.str());
+  if (!model.valid)
+    builder.fail("not a valid URDF" + (model.messages.empty() ? std::string() : ": " + model.messages));
+  return builder.build(model, gravity, rotor_mass);
 }
 
 }  // namespace ejtune

@@ -1,7 +1,7 @@
 // A smooth nonlinear program with dense derivatives, as stage 1 hands it to Ipopt:
 //   min f(x)  subject to  x_l ≤ x ≤ x_u,  g_l ≤ g(x) ≤ g_u.
-// Ipopt itself lives in a plug-in (tuner/ipopt/ipopt_plugin.cpp, loaded on first use by
-// ipopt_solver.cpp), so that this interface holds no Ipopt type: `simulate`, `alpha`, `check`
+// Ipopt itself lives in a plug-in (tuner/ipopt/ipopt_plugin.cpp, loaded on first use through
+// model/plugin.hpp), so that this interface holds no Ipopt type: `simulate`, `alpha`, `check`
 // and `region` do not load Ipopt, MUMPS, LAPACK and libgfortran at start-up (~4 ms of a 14-ms
 // simulate process, issue 2). Only virtual calls and standard types cross the boundary.
 #pragma once
@@ -47,7 +47,7 @@ struct IpoptOutcome {
 /// first call. Throws std::runtime_error naming the places it looked if the plug-in is missing.
 IpoptOutcome solveWithIpopt(DenseNlp& nlp, const IpoptSettings& settings);
 
-/// The plug-in's entry point and its interface version (checked when loading).
+/// The plug-in's entry point `ejtune_ipopt_solve` and its interface version (checked on loading).
 inline constexpr int kIpoptPluginVersion = 1;
 using IpoptPluginSolve = void (*)(DenseNlp&, const IpoptSettings&, IpoptOutcome&);
 

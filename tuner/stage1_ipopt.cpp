@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "analysis/conditions.hpp"
 #include "tuner/dense_nlp.hpp"
@@ -96,8 +97,18 @@ class Stage1Nlp final : public DenseNlp {
 
   bool objective(const double* x, double& value) override {
     value = objective(x);
+    // Ipopt returns its last iterate; with an iteration budget that can be worse than where it
+    // started (a rounding-level change in the plant once turned 7.3 s into 20 000 s). Keep the
+    // best feasible point it tried.
+    if (std::isfinite(value) && value < best_value_) {
+      std::vector<double> point(x, x + L_.size());
+      if (feasible(point)) best_value_ = value, best_point_ = std::move(point);
+    }
     return std::isfinite(value);
   }
+
+  /// The best feasible point Ipopt evaluated (empty if none).
+  const std::vector<double>& bestPoint() const { return best_point_; }
 
   bool gradient(const double* x, double* grad) override {
     // Forward differences: half the cost of central ones, and error O(h) ≈ 1e-6 relative is far
@@ -187,6 +198,8 @@ class Stage1Nlp final : public DenseNlp {
   const Stage1Options& o_;
   Layout L_;
   std::vector<double> start_, lower_, upper_;
+  double best_value_ = std::numeric_limits<double>::infinity();
+  std::vector<double> best_point_;
 };
 
 // Start points: a coarse grid K_P' = c K, K_D = ζ · 2√(K_P' B) (ζ: damping of the motor loop
@@ -275,24 +288,32 @@ Stage1Result runStage1(const Surrogate& surrogate, const Stage1Options& options)
     ++result.runs;
     result.evaluations += nlp.evaluations_;
     result.statuses.push_back(outcome.status);
-    if (outcome.x.empty()) continue;
-    const bool feasible = nlp.feasible(outcome.x);
-    const double value = nlp.objective(outcome.x.data());
+    std::vector<double> x = outcome.x;
+    bool feasible = !x.empty() && nlp.feasible(x);
+    double value = feasible ? nlp.objective(x.data()) : std::numeric_limits<double>::infinity();
+    const std::vector<double> tried = nlp.bestPoint();
+    bool from_trials = false;
+    if (!tried.empty()) {
+      const double tried_value = nlp.objective(tried.data());
+      if (tried_value < value) x = tried, value = tried_value, feasible = true, from_trials = true;
+    }
     if (options.progress)
       std::cerr << "tune: stage 1 run " << result.runs << ": " << outcome.status << ", predicted "
-                << std::exp(value) << " s" << (feasible ? "" : " (infeasible end point)") << "\n";
+                << std::exp(value) << " s"
+                << (!feasible ? " (no feasible point)" : from_trials ? " (best point tried, not the last)" : "")
+                << "\n";
     if (!feasible || !(value < best)) continue;
     best = value;
     result.found = true;
-    const SurrogateGains g = nlp.gainsAt(outcome.x.data());
+    const SurrogateGains g = nlp.gainsAt(x.data());
     result.candidate.kp_over_beta = g.kp_over_beta;
     result.candidate.kd = g.kd;
     result.candidate.trigger.kind = UpdateTrigger::Kind::timer;
     result.candidate.trigger.period =
         surrogate.kind() == SurrogateKind::settle ? surrogate.settlePeriod(g) : g.period;
     result.candidate.ramp = g.ramp;
-    result.beta = std::exp(outcome.x[L.beta()]);
-    result.gamma = outcome.x[L.gamma()];
+    result.beta = std::exp(x[L.beta()]);
+    result.gamma = x[L.gamma()];
     result.predicted_time = surrogate.objective(g);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -77,7 +77,7 @@ class Adapter final : public Ipopt::TNLP {
 
 }  // namespace
 
-extern "C" int ejtune_ipopt_plugin_version() { return ejtune::kIpoptPluginVersion; }
+extern "C" int ejtune_ipopt_solve_version() { return ejtune::kIpoptPluginVersion; }
 
 extern "C" void ejtune_ipopt_solve(ejtune::DenseNlp& nlp, const ejtune::IpoptSettings& settings,
                                    ejtune::IpoptOutcome& outcome) {
