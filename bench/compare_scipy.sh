@@ -45,13 +45,17 @@ trap 'rm -rf "$WORK"' EXIT
 quote() { local out="" a; for a in "$@"; do out+="$(printf '%q' "$a") "; done; echo "${out% }"; }
 
 if [[ -z "${NO_HYPERFINE:-}" ]] && command -v hyperfine > /dev/null; then
-  hyperfine --style basic --warmup "$WARMUP" --runs "$RUNS" --export-json "$WORK/timing.json" \
-    -n ejtune "$(quote "${EJ_CMD[@]}") > /dev/null" \
-    -n scipy "$(quote "${PY_CMD[@]}") > /dev/null" >&2
-  read -r T_EJ T_PY < <("$PYTHON" - "$WORK/timing.json" <<'EOF'
+  # -N: each command is exec'd directly (no shell whose start-up hyperfine would have to
+  # subtract); their output goes to /dev/null.
+  hyperfine -N --output=null --style basic --warmup "$WARMUP" --runs "$RUNS" --export-json "$WORK/timing.json" \
+    -n ejtune "$(quote "${EJ_CMD[@]}")" \
+    -n scipy "$(quote "${PY_CMD[@]}")" >&2
+  # The median is the headline: on a shared or virtual machine a few runs are hit by other work,
+  # and they move the mean by more than the 1-ms differences this measures.
+  read -r T_EJ T_PY M_EJ M_PY < <("$PYTHON" - "$WORK/timing.json" <<'EOF'
 import json, sys
-results = {r["command"]: r["mean"] for r in json.load(open(sys.argv[1]))["results"]}
-print(results["ejtune"], results["scipy"])
+r = {x["command"]: x for x in json.load(open(sys.argv[1]))["results"]}
+print(r["ejtune"]["mean"], r["scipy"]["mean"], r["ejtune"]["median"], r["scipy"]["median"])
 EOF
 )
   TIMER=hyperfine
@@ -67,17 +71,20 @@ else
   }
   T_EJ=$(mean_seconds "${EJ_CMD[@]}")
   T_PY=$(mean_seconds "${PY_CMD[@]}")
+  M_EJ=$T_EJ M_PY=$T_PY  # the plain loop keeps no per-run times
   TIMER="bash loop"
 fi
 
-"$PYTHON" - "$WORK/ejtune.json" "$WORK/scipy.json" "$T_EJ" "$T_PY" "$RUNS" "$TIMER" <<'EOF'
+"$PYTHON" - "$WORK/ejtune.json" "$WORK/scipy.json" "$T_EJ" "$T_PY" "$M_EJ" "$M_PY" "$RUNS" "$TIMER" <<'EOF'
 import json, sys
 ej, py = (json.load(open(p)) for p in sys.argv[1:3])
-t_ej, t_py, runs, timer = float(sys.argv[3]), float(sys.argv[4]), sys.argv[5], sys.argv[6]
+t_ej, t_py, m_ej, m_py = (float(x) for x in sys.argv[3:7])
+runs, timer = sys.argv[7], sys.argv[8]
 print("scenario: seed high (T = 3 s, 12 s), %s runs each, timed with %s" % (runs, timer))
-print("ejtune simulate mean wall time: %.4f s" % t_ej)
-print("scipy reference mean wall time: %.4f s" % t_py)
-print("ratio scipy/ejtune:             %.1f" % (t_py / t_ej))
+print("ejtune simulate wall time, median / mean: %.4f s / %.4f s" % (m_ej, t_ej))
+print("scipy reference wall time, median / mean: %.4f s / %.4f s" % (m_py, t_py))
+print("ratio scipy/ejtune, medians:              %.1f" % (m_py / m_ej))
+print("ratio scipy/ejtune, means:                %.1f" % (t_py / t_ej))
 e_ej = [u["error"] for u in ej["updates"]]
 e_py = [u["error"] for u in py["updates"]]
 print("per-update error ejtune: %s" % ", ".join("%.6g" % e for e in e_ej))
