@@ -103,6 +103,14 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(ejtune ${cli_sources})
 target_link_libraries(ejtune PRIVATE ejtune_reports CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(ejtune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The C++ runtime linked in: loading and relocating libstdc++.so cost each ejtune process 1.5-5 ms
+# of a ~10-ms `simulate` (bench/compare_scipy.sh, A/B in the same hyperfine batches). The
+# plug-ins keep their own shared runtime; nothing but plain data, virtual calls and no exceptions
+# crosses that boundary (model/plugin.hpp).
+option(EJTUNE_STATIC_CXX_RUNTIME "Link libstdc++ and libgcc into ejtune statically" ON)
+if(EJTUNE_STATIC_CXX_RUNTIME)
+  target_link_options(ejtune PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 if(EJTUNE_BUILD_TESTS)
   enable_testing()

@@ -1,7 +1,10 @@
 // Optional heavy libraries behind a dlopen boundary (Ipopt for `tune`, urdfdom for `kind: urdf`
 // arms). Linked into ejtune they cost every process their loading and relocation, about 4 ms
 // and 0.5 ms of a ~10-ms `simulate` (issue 2); as plug-ins they load only when used. A plug-in
-// exports `<entry>` and `<entry>_version`; only standard types and virtual calls cross.
+// exports `<entry>` and `<entry>_version`. ejtune links its C++ runtime statically while a
+// plug-in uses the shared one, so the boundary carries only plain data (strings and vectors:
+// both runtimes allocate with the same malloc) and virtual calls, and no exception crosses it
+// in either direction: entry points catch everything, and so do the callbacks they call.
 #pragma once
 
 #include <string>

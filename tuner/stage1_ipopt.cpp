@@ -95,7 +95,8 @@ class Stage1Nlp final : public DenseNlp {
 
   void start(double* x) const override { std::copy(start_.begin(), start_.end(), x); }
 
-  bool objective(const double* x, double& value) override {
+  // The callbacks below run inside the Ipopt plug-in: none lets an exception out (dense_nlp.hpp).
+  bool objective(const double* x, double& value) override try {
     value = objective(x);
     // Ipopt returns its last iterate; with an iteration budget that can be worse than where it
     // started (a rounding-level change in the plant once turned 7.3 s into 20 000 s). Keep the
@@ -105,12 +106,14 @@ class Stage1Nlp final : public DenseNlp {
       if (feasible(point)) best_value_ = value, best_point_ = std::move(point);
     }
     return std::isfinite(value);
+  } catch (...) {
+    return false;
   }
 
   /// The best feasible point Ipopt evaluated (empty if none).
   const std::vector<double>& bestPoint() const { return best_point_; }
 
-  bool gradient(const double* x, double* grad) override {
+  bool gradient(const double* x, double* grad) override try {
     // Forward differences: half the cost of central ones, and error O(h) ≈ 1e-6 relative is far
     // below what the line search resolves.
     const int n = L_.size();
@@ -125,9 +128,11 @@ class Stage1Nlp final : public DenseNlp {
       y[k] = x[k];
     }
     return true;
+  } catch (...) {
+    return false;
   }
 
-  void jacobian(const double* x, double* values) override {  // central differences
+  void jacobian(const double* x, double* values) override try {  // central differences
     const int n = L_.size(), m = constraints();
     std::vector<double> y(x, x + n), plus(m), minus(m);
     for (int c = 0; c < n; ++c) {
@@ -139,6 +144,8 @@ class Stage1Nlp final : public DenseNlp {
       y[c] = x[c];
       for (int r = 0; r < m; ++r) values[r * n + c] = (plus[r] - minus[r]) / (2.0 * h);
     }
+  } catch (...) {
+    std::fill(values, values + L_.size() * constraints(), std::numeric_limits<double>::quiet_NaN());
   }
 
   /// Whether x satisfies the bounds and the constraints (Ipopt's end point may not).
@@ -175,7 +182,7 @@ class Stage1Nlp final : public DenseNlp {
     return value;
   }
 
-  void constraintValues(const double* x, double* g) override {
+  void constraintValues(const double* x, double* g) override try {
     int row = 0;
     const int n = L_.n;
     if (o_.strict) {
@@ -189,6 +196,8 @@ class Stage1Nlp final : public DenseNlp {
       g[row++] = margin.d;
     }
     for (int i = 0; i < n; ++i) g[row++] = x[L_.kp(i)] - x[L_.beta()];
+  } catch (...) {
+    std::fill(g, g + constraints(), std::numeric_limits<double>::quiet_NaN());
   }
 
   long evaluations_ = 0;

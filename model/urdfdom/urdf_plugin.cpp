@@ -75,8 +75,9 @@ void copy(const urdf::ModelInterface& model, UrdfDocument& doc) {
 
 extern "C" int ejtune_parse_urdf_version() { return ejtune::kUrdfPluginVersion; }
 
-extern "C" void ejtune_parse_urdf(const std::string& text, UrdfDocument& doc) {
-  doc = {};
+namespace {
+
+void parse(const std::string& text, UrdfDocument& doc) {
   CapturedConsole console;
   urdf::ModelInterfaceSharedPtr model;
   try {
@@ -89,4 +90,19 @@ extern "C" void ejtune_parse_urdf(const std::string& text, UrdfDocument& doc) {
     doc.valid = true;
   }
   doc.messages = console.messages;
+}
+
+}  // namespace
+
+extern "C" void ejtune_parse_urdf(const std::string& text, UrdfDocument& doc) {
+  doc = {};
+  try {  // no exception may leave the plug-in (model/plugin.hpp)
+    parse(text, doc);
+  } catch (const std::exception& e) {
+    doc.valid = false;
+    doc.messages += (doc.messages.empty() ? "" : "; ") + std::string(e.what());
+  } catch (...) {
+    doc.valid = false;
+    doc.messages += (doc.messages.empty() ? "" : "; ") + std::string("urdfdom failed");
+  }
 }

@@ -79,9 +79,9 @@ class Adapter final : public Ipopt::TNLP {
 
 extern "C" int ejtune_ipopt_solve_version() { return ejtune::kIpoptPluginVersion; }
 
-extern "C" void ejtune_ipopt_solve(ejtune::DenseNlp& nlp, const ejtune::IpoptSettings& settings,
-                                   ejtune::IpoptOutcome& outcome) {
-  outcome = {};
+namespace {
+
+void solve(ejtune::DenseNlp& nlp, const ejtune::IpoptSettings& settings, ejtune::IpoptOutcome& outcome) {
   Ipopt::SmartPtr<Adapter> adapter = new Adapter(nlp, outcome);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   // Nothing may reach stdout (SPEC §8): Debian's Ipopt 3.11 prints its banner unless sb = yes.
@@ -100,4 +100,20 @@ extern "C" void ejtune_ipopt_solve(ejtune::DenseNlp& nlp, const ejtune::IpoptSet
   outcome.initialized = true;
   app->OptimizeTNLP(adapter);
   if (outcome.status.empty()) outcome.status = "no final point";
+}
+
+}  // namespace
+
+extern "C" void ejtune_ipopt_solve(ejtune::DenseNlp& nlp, const ejtune::IpoptSettings& settings,
+                                   ejtune::IpoptOutcome& outcome) {
+  outcome = {};
+  try {  // no exception may leave the plug-in (model/plugin.hpp)
+    solve(nlp, settings, outcome);
+  } catch (const std::exception& e) {
+    outcome.x.clear();
+    outcome.status = std::string("Ipopt failed: ") + e.what();
+  } catch (...) {
+    outcome.x.clear();
+    outcome.status = "Ipopt failed";
+  }
 }
