@@ -12,30 +12,21 @@ trap 'rm -rf "$work"' EXIT
   || { echo "FAIL: tune exited $?"; tail -5 "$work/tune.err"; exit 1; }
 
 /usr/bin/python3 - "$src" "$arm" "$work" <<'PY'
-import json, subprocess, sys
+import json, sys
+sys.path.insert(0, f"{sys.argv[1]}/tests/cli/lib")
+from scipy_reference import SEED_Q0, SEED_QD, Reference  # noqa: E402
 src, arm, work = sys.argv[1:4]
-ref = f"{src}/bench/reference/elastic_arm.py"
+reference = Reference(src, arm)  # the arm file's K
 tune = json.load(open(f"{work}/tune.json"))
 g = tune["gains"]
-vec = lambda v: ",".join(repr(float(x)) for x in v)
-
-def reference(kp, kd, beta, period, ramp, q0, qd, duration):
-    out = subprocess.run(["/usr/bin/python3", ref, arm, "--kp", vec(kp), "--kd", vec(kd),
-                          "--beta", repr(beta), "--period", repr(period), "--ramp", repr(ramp),
-                          f"--q0={vec(q0)}", f"--qd={vec(qd)}", "--duration", repr(duration)],
-                         check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
-
-q0, qd = [-3.141592653589793 / 2, 0, 0], [3.141592653589793 / 4, 0, 3.141592653589793 / 2]
-seed = reference([600, 500, 400], [200] * 3, 0.47, 3.0, 0.0, q0, qd, 24.0)
+seed = reference.run([600, 500, 400], [200] * 3, 0.47, 3.0, 0.0, SEED_Q0, SEED_QD, 24.0)
 assert seed["converged"]
 assert tune["feasible"] and tune["conditions"]["all_hold"] and tune["conditions"]["alpha_bracket"]["certified"]
 alpha = tune["conditions"]["alpha_bracket"]["upper"]
 assert 13500 > g["gamma"] * alpha and min(g["kp"]) > alpha and g["gamma"] > 2
 assert 0 < g["beta"] < (g["gamma"] - 2) / (2 * g["gamma"])
 mine = tune["verification"]["per_scenario"][0]
-window = max(2 * g["period"], 2.0)
-run = reference(g["kp"], g["kd"], g["beta"], g["period"], g["ramp"], q0, qd, mine["convergence_time"] + 2 * window + 2)
+run = reference.tuned(g, SEED_Q0, SEED_QD, mine["convergence_time"])
 assert run["converged"], run
 print(f"seed scenario, high: seed gains {seed['convergence_time']:.3f} s, tuned {run['convergence_time']:.3f} s "
       f"(ejtune {mine['convergence_time']:.3f} s)")

@@ -23,30 +23,21 @@ grep -q "λ_min(K)" "$work/strict.err" && grep -q "2α" "$work/strict.err" \
   || { echo "FAIL: relaxed exited $?"; tail -5 "$work/relaxed.err"; exit 1; }
 
 /usr/bin/python3 - "$src" "$arm" "$K" "$work" <<'PY'
-import json, subprocess, sys
+import json, sys
+sys.path.insert(0, f"{sys.argv[1]}/tests/cli/lib")
+from scipy_reference import SEED_Q0, SEED_QD, Reference  # noqa: E402
 src, arm, K, work = sys.argv[1:5]
-ref = f"{src}/bench/reference/elastic_arm.py"
+reference = Reference(src, arm, K)
 strict = json.load(open(f"{work}/strict.json"))  # stdout is still one JSON object
 assert strict["feasible"] is False and "λ_min(K)" in strict["reason"]
 tune = json.load(open(f"{work}/relaxed.json"))
 g = tune["gains"]
-vec = lambda v: ",".join(repr(float(x)) for x in v)
-
-def reference(kp, kd, beta, period, ramp, q0, qd, duration):
-    out = subprocess.run(["/usr/bin/python3", ref, arm, "--stiffness", K, "--kp", vec(kp), "--kd", vec(kd),
-                          "--beta", repr(beta), "--period", repr(period), "--ramp", repr(ramp),
-                          f"--q0={vec(q0)}", f"--qd={vec(qd)}", "--duration", repr(duration)],
-                         check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
-
-q0, qd = [-3.141592653589793 / 2, 0, 0], [3.141592653589793 / 4, 0, 3.141592653589793 / 2]
-seed = reference([7.5, 5, 0.75], [2000, 1000, 800], 1 / 400, 3.0, 0.0, q0, qd, 50.0)
+seed = reference.run([7.5, 5, 0.75], [2000, 1000, 800], 1 / 400, 3.0, 0.0, SEED_Q0, SEED_QD, 50.0)
 assert seed["converged"], "the seed's low gains converge within 50 s"
 assert tune["mode"] == "relaxed" and tune["conditions"]["all_hold"] is False
 assert any("conditions do not hold" in w for w in tune["warnings"])
 mine = tune["verification"]["per_scenario"][0]
-window = max(2 * g["period"], 2.0)
-run = reference(g["kp"], g["kd"], g["beta"], g["period"], g["ramp"], q0, qd, mine["convergence_time"] + 2 * window + 2)
+run = reference.tuned(g, SEED_Q0, SEED_QD, mine["convergence_time"])
 assert run["converged"], run
 print(f"seed scenario, low: seed gains {seed['convergence_time']:.3f} s, relaxed tuned {run['convergence_time']:.3f} s "
       f"(ejtune {mine['convergence_time']:.3f} s)")

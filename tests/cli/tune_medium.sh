@@ -16,23 +16,15 @@ K=2100,4500,1500
 "$ejtune" verify "$arm" --stiffness $K --gains "$work/tuned/gains.yaml" --json > "$work/verify.json"
 
 /usr/bin/python3 - "$src" "$arm" "$K" "$work" <<'PY'
-import json, subprocess, sys, yaml
+import json, sys, yaml
+sys.path.insert(0, f"{sys.argv[1]}/tests/cli/lib")
+from scipy_reference import SEED_Q0, SEED_QD, Reference  # noqa: E402
 src, arm, K, work = sys.argv[1:5]
-ref = f"{src}/bench/reference/elastic_arm.py"
+reference = Reference(src, arm, K)
 tune = json.load(open(f"{work}/tune.json"))
 verify = json.load(open(f"{work}/verify.json"))
 g = tune["gains"]
-vec = lambda v: ",".join(repr(float(x)) for x in v)
-
-def reference(kp, kd, beta, period, ramp, q0, qd, duration):
-    out = subprocess.run(["/usr/bin/python3", ref, arm, "--stiffness", K, "--kp", vec(kp), "--kd", vec(kd),
-                          "--beta", repr(beta), "--period", repr(period), "--ramp", repr(ramp),
-                          f"--q0={vec(q0)}", f"--qd={vec(qd)}", "--duration", repr(duration)],
-                         check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
-
-q0, qd = [-3.141592653589793 / 2, 0, 0], [3.141592653589793 / 4, 0, 3.141592653589793 / 2]
-seed = reference([200] * 3, [150] * 3, 0.3, 3.0, 0.0, q0, qd, 45.0)
+seed = reference.run([200] * 3, [150] * 3, 0.3, 3.0, 0.0, SEED_Q0, SEED_QD, 45.0)
 assert seed["converged"], "the seed's medium gains converge within 45 s (SPEC §7 saw ~7 updates by 30 s)"
 t_seed = seed["convergence_time"]
 
@@ -51,10 +43,9 @@ assert 0 < beta < (gamma - 2) / (2 * gamma), "(d)"
 assert c["all_hold"] is True and all(c["conditions"][k]["holds"] for k in "abcd")
 
 # The seed scenario in the independent simulator.
-window = max(2 * g["period"], 2.0)
 mine = tune["verification"]["per_scenario"][0]
 assert mine["held_out"] is False and mine["converged"]
-run = reference(g["kp"], g["kd"], beta, g["period"], g["ramp"], q0, qd, mine["convergence_time"] + 2 * window + 2)
+run = reference.tuned(g, SEED_Q0, SEED_QD, mine["convergence_time"])
 assert run["converged"], run
 t_tuned = run["convergence_time"]
 print(f"seed scenario: seed gains {t_seed:.3f} s, tuned {t_tuned:.3f} s (ejtune {mine['convergence_time']:.3f} s), "
@@ -68,7 +59,7 @@ assert len(held) == len(entries) == 4
 for h, e in zip(held, entries):
     assert max(abs(a - b) for a, b in zip(h["qd"], e["qd"])) < 1e-12
     assert e["converged"], e
-    r = reference(g["kp"], g["kd"], beta, g["period"], g["ramp"], h["q0"], h["qd"], e["convergence_time"] + 2 * window + 2)
+    r = reference.tuned(g, h["q0"], h["qd"], e["convergence_time"])
     assert r["converged"], (h, r["final"])
     print(f"held-out {[round(x, 3) for x in h['q0']]} -> {[round(x, 3) for x in h['qd']]}: reference "
           f"{r['convergence_time']:.3f} s (ejtune {e['convergence_time']:.3f} s)")

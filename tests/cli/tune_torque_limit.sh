@@ -15,31 +15,22 @@ L=1571,439,1047
   || { echo "FAIL: tune exited $?"; tail -5 "$work/tune.err"; exit 1; }
 
 /usr/bin/python3 - "$src" "$arm" "$K" "$L" "$work" <<'PY'
-import json, subprocess, sys
+import json, sys
+sys.path.insert(0, f"{sys.argv[1]}/tests/cli/lib")
+from scipy_reference import SEED_Q0, SEED_QD, Reference  # noqa: E402
 src, arm, K, L, work = sys.argv[1:6]
-ref = f"{src}/bench/reference/elastic_arm.py"
+reference = Reference(src, arm, K)
 tune = json.load(open(f"{work}/tune.json"))
 g = tune["gains"]
 limit = [float(x) for x in L.split(",")]
-vec = lambda v: ",".join(repr(float(x)) for x in v)
-
-def reference(kp, kd, beta, period, ramp, q0, qd, duration):
-    out = subprocess.run(["/usr/bin/python3", ref, arm, "--stiffness", K, "--kp", vec(kp), "--kd", vec(kd),
-                          "--beta", repr(beta), "--period", repr(period), "--ramp", repr(ramp),
-                          f"--q0={vec(q0)}", f"--qd={vec(qd)}", "--duration", repr(duration)],
-                         check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
-
-q0, qd = [-3.141592653589793 / 2, 0, 0], [3.141592653589793 / 4, 0, 3.141592653589793 / 2]
-seed = reference([200] * 3, [150] * 3, 0.3, 3.0, 0.0, q0, qd, 45.0)
+seed = reference.run([200] * 3, [150] * 3, 0.3, 3.0, 0.0, SEED_Q0, SEED_QD, 45.0)
 assert seed["converged"]
 t_seed = seed["convergence_time"]
 
 assert tune["feasible"] and tune["conditions"]["all_hold"] and tune["conditions"]["alpha_bracket"]["certified"]
 mine = tune["verification"]["per_scenario"][0]
 assert mine["held_out"] is False and mine["converged"] and mine["within_torque_limit"]
-window = max(2 * g["period"], 2.0)
-run = reference(g["kp"], g["kd"], g["beta"], g["period"], g["ramp"], q0, qd, mine["convergence_time"] + 2 * window + 2)
+run = reference.tuned(g, SEED_Q0, SEED_QD, mine["convergence_time"])
 assert run["converged"], run
 t_tuned = run["convergence_time"]
 peak = run["peak_torque"]
