@@ -9,15 +9,11 @@
 namespace ejtune {
 
 nlohmann::json SimulatedVerdict::toJson() const {
-  return {{"converged", converged},
-          {"diverged", diverged},
-          {"convergence_time", convergence_time ? nlohmann::json(*convergence_time) : nlohmann::json()},
-          {"iterations", iterations},
-          {"updates", updates},
-          {"final_error", final_error},
-          {"tail_error", tail_error},
-          {"margin", margin},
-          {"seconds", seconds}};
+  nlohmann::json j = RunConvergence::toJson();
+  j["tail_error"] = tail_error;
+  j["margin"] = margin;
+  j["seconds"] = seconds;
+  return j;
 }
 
 double simulatedMargin(const SimulationResult& run, const Eigen::VectorXd& q_desired, double tolerance,
@@ -53,16 +49,7 @@ std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const R
   if (cancel && cancel->load() && !run.diverged && run.final_time < options.duration) return std::nullopt;
 
   SimulatedVerdict v;
-  v.converged = run.converged;
-  v.diverged = run.diverged;
-  v.convergence_time = run.convergence_time;
-  v.updates = static_cast<int>(run.updates.size());
-  v.iterations = v.updates;
-  if (run.convergence_time)
-    v.iterations = static_cast<int>(std::count_if(run.updates.begin(), run.updates.end(), [&](const UpdateRecord& u) {
-      return u.time <= *run.convergence_time;
-    }));
-  v.final_error = run.final_error;
+  v.record(run);
   v.margin = simulatedMargin(run, base.q_desired, options.tolerance, settleWindow(options.trigger, true), &v.tail_error);
   v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return v;

@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "reports/region_axes.hpp"
+#include "reports/run_convergence.hpp"
 
 namespace ejtune {
 
@@ -33,12 +34,7 @@ struct StaticVerdict {
   nlohmann::json toJson() const;
 };
 
-struct SimulatedVerdict {
-  bool converged = false, diverged = false;
-  std::optional<double> convergence_time;  ///< t_c [s]
-  int iterations = 0;       ///< updates up to t_c (all of them when not converged)
-  int updates = 0;
-  double final_error = 0.0; ///< ‖q_d − q‖₂ at the end
+struct SimulatedVerdict : RunConvergence {
   double tail_error = 0.0;  ///< max ‖q − q_d‖∞ over the last settle window
   double margin = 0.0;
   double seconds = 0.0;     ///< wall time of the run

@@ -57,34 +57,21 @@ std::string summarize(const ScenarioMeasures& m) {
 }  // namespace
 
 nlohmann::json ScenarioMeasures::toJson() const {
-  return {{"converged", converged},
-          {"diverged", diverged},
-          {"convergence_time", convergence_time ? nlohmann::json(*convergence_time) : nlohmann::json()},
-          {"iterations", iterations},
-          {"updates", updates},
-          {"final_error", final_error},
-          {"residual_error", residual_error},
-          {"link_amplitude", link_amplitude},
-          {"theta_amplitude", theta_amplitude},
-          {"pd_final_error", pd_final_error},
-          {"update_errors", update_errors},
-          {"observed_ratio", std::isnan(observed_ratio) ? nlohmann::json() : nlohmann::json(observed_ratio)},
-          {"summary", summary}};
+  nlohmann::json j = RunConvergence::toJson();
+  j["residual_error"] = residual_error;
+  j["link_amplitude"] = link_amplitude;
+  j["theta_amplitude"] = theta_amplitude;
+  j["pd_final_error"] = pd_final_error;
+  j["update_errors"] = update_errors;
+  j["observed_ratio"] = std::isnan(observed_ratio) ? nlohmann::json() : nlohmann::json(observed_ratio);
+  j["summary"] = summary;
+  return j;
 }
 
 ScenarioMeasures measureRun(const SimulationResult& run, const SimulationResult& pd, double period,
                             const Eigen::VectorXd& q_desired) {
   ScenarioMeasures m;
-  m.converged = run.converged;
-  m.diverged = run.diverged;
-  m.convergence_time = run.convergence_time;
-  m.updates = static_cast<int>(run.updates.size());
-  m.iterations = m.updates;
-  if (run.convergence_time)
-    m.iterations = static_cast<int>(std::count_if(run.updates.begin(), run.updates.end(), [&](const UpdateRecord& u) {
-      return u.time <= *run.convergence_time;
-    }));
-  m.final_error = run.final_error;
+  m.record(run);
   for (const auto& u : run.updates) m.update_errors.push_back(u.error);
   if (m.update_errors.size() >= 2 && m.update_errors.front() > 0 && m.update_errors.back() > 0)
     m.observed_ratio = std::pow(m.update_errors.back() / m.update_errors.front(), 1.0 / (m.update_errors.size() - 1));

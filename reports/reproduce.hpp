@@ -12,6 +12,7 @@
 
 #include "analysis/simulation_result.hpp"
 #include "reports/figure.hpp"
+#include "reports/run_convergence.hpp"
 #include "reports/seed_scenarios.hpp"
 
 namespace ejtune {
@@ -25,12 +26,7 @@ struct ReproduceOptions {
 };
 
 /// What ejtune measures on one scenario, in the terms the seed report uses.
-struct ScenarioMeasures {
-  bool converged = false, diverged = false;
-  std::optional<double> convergence_time;  ///< t_c
-  int iterations = 0;          ///< updates up to t_c (the iterations it took); all updates when not converged
-  int updates = 0;             ///< updates in the whole horizon
-  double final_error = 0.0;    ///< ‖q_d − q‖₂ at the end
+struct ScenarioMeasures : RunConvergence {
   double residual_error = 0.0; ///< max ‖q − q_d‖∞ over the last period [rad]
   double link_amplitude = 0.0; ///< max_i (max − min)/2 of q_i over the last period [rad]
   double theta_amplitude = 0.0;///< max_i (max − min)/2 of θ_i over the last period [rad]
