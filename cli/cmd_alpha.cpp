@@ -40,10 +40,7 @@ AlphaOptions parseOptions(const AlphaFlags& f) {
     o.relative_gap = parseScalarFlag(f.rtol, "--rtol");
     if (!(o.relative_gap >= 0)) throw InputError("--rtol", 0, "--rtol", "must be non-negative");
   }
-  if (!f.max_seconds.empty()) {
-    o.max_seconds = parseScalarFlag(f.max_seconds, "--max-seconds");
-    if (!(o.max_seconds > 0)) throw InputError("--max-seconds", 0, "--max-seconds", "must be positive");
-  }
+  o.max_seconds = positiveScalarFlag(f.max_seconds, "--max-seconds", o.max_seconds);
   if (!f.max_boxes.empty()) o.max_boxes = parseCount(f.max_boxes, "--max-boxes", 1e15);
   if (f.bound == "planar") o.box_bound = AlphaOptions::BoxBound::planar_structure;
   else if (f.bound == "enclosure") o.box_bound = AlphaOptions::BoxBound::enclosure;

@@ -101,15 +101,9 @@ int run(const RegionFlags& f) {
   base.set = resolveGainSet(f.gains, n);
   base.q_initial = parseVectorFlag(f.q0, n, "--q0");
   base.q_desired = parseVectorFlag(f.qd, n, "--qd");
-  if (!f.duration.empty()) base.simulation.duration = parseScalarFlag(f.duration, "--duration");
-  if (!(base.simulation.duration > 0)) throw InputError("--duration", 0, "--duration", "must be positive");
-  if (!f.tol.empty()) base.simulation.tolerance = parseScalarFlag(f.tol, "--tol");
-  if (!(base.simulation.tolerance > 0)) throw InputError("--tol", 0, "--tol", "must be positive");
-  if (!f.torque_limit.empty()) {
-    base.simulation.torque_limit = parseVectorFlag(f.torque_limit, n, "--torque-limit");
-    if ((base.simulation.torque_limit.array() <= 0).any())
-      throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
-  }
+  base.simulation.duration = positiveScalarFlag(f.duration, "--duration", base.simulation.duration);
+  base.simulation.tolerance = positiveScalarFlag(f.tol, "--tol", base.simulation.tolerance);
+  if (!f.torque_limit.empty()) base.simulation.torque_limit = parseTorqueLimit(f.torque_limit, n);
   base.model = parseDriveModel(f.model);
   const ElasticJointPlant check_model(base.arm, base.model);  // the complete model needs a planar arm
 
@@ -142,8 +136,7 @@ int run(const RegionFlags& f) {
   double alpha = 0.0;
   std::string alpha_source;
   if (!f.alpha.empty()) {
-    alpha = parseScalarFlag(f.alpha, "--alpha");
-    if (!(alpha > 0) || !std::isfinite(alpha)) throw InputError("--alpha", 0, "--alpha", "must be positive and finite");
+    alpha = parseAlphaFlag(f.alpha);
     alpha_source = "given";
   } else {
     AlphaOptions ao;

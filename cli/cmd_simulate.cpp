@@ -41,21 +41,15 @@ int run(const SimulateFlags& f) {
   const Eigen::VectorXd qd = parseVectorFlag(f.run.qd, n, "--qd");
   SimulationOptions options;
   options.trigger = set.trigger;
-  if (!f.run.duration.empty()) options.duration = parseScalarFlag(f.run.duration, "--duration");
-  if (!(options.duration > 0)) throw InputError("--duration", 0, "--duration", "must be positive");
-  if (!f.run.tol.empty()) options.tolerance = parseScalarFlag(f.run.tol, "--tol");
-  if (!(options.tolerance > 0)) throw InputError("--tol", 0, "--tol", "must be positive");
+  options.duration = positiveScalarFlag(f.run.duration, "--duration", options.duration);
+  options.tolerance = positiveScalarFlag(f.run.tol, "--tol", options.tolerance);
   if (!f.rtol.empty()) options.relative_tolerance = parseScalarFlag(f.rtol, "--rtol");
   if (!f.atol.empty()) options.absolute_tolerance = parseScalarFlag(f.atol, "--atol");
   // Odeint's error control divides by atol + rtol·|x|: a zero atol rejects every step at a state
   // component that is zero (the resting velocities), a negative one accepts garbage.
   if (!(options.relative_tolerance > 0)) throw InputError("--rtol", 0, "--rtol", "must be positive");
   if (!(options.absolute_tolerance > 0)) throw InputError("--atol", 0, "--atol", "must be positive");
-  if (!f.run.torque_limit.empty()) {
-    options.torque_limit = parseVectorFlag(f.run.torque_limit, n, "--torque-limit");
-    if ((options.torque_limit.array() <= 0).any())
-      throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
-  }
+  if (!f.run.torque_limit.empty()) options.torque_limit = parseTorqueLimit(f.run.torque_limit, n);
   const Eigen::VectorXd ki = f.run.ki.empty() ? Eigen::VectorXd(0.5 * set.gains.kp / set.gains.beta)
                                               : parseVectorFlag(f.run.ki, n, "--ki");
   if ((ki.array() < 0).any()) throw InputError("--ki", 0, "--ki", "K_I must be non-negative");

@@ -15,10 +15,9 @@ struct TuneFlags {
   ArmFlags arm;
   OutputFlags output;
   std::string mode = "strict", trigger = "timer", surrogate = "dwell", model = "reduced";
-  std::string scenarios, q0, qd, tol, torque_limit, alpha;
+  ScenarioFlags scenario;
+  std::string tol, torque_limit, alpha;
   std::string kp_range, kd_range, period_range, ramp_range, threshold_range, min_dwell_range;
-  std::optional<int> random;
-  std::uint64_t seed = 1;
   int holdout = 4;
   long evaluations = 900;
   std::string time_budget, max_horizon;
@@ -33,26 +32,14 @@ int run(const TuneFlags& f) {
   if (f.mode == "strict") options.mode = TuneMode::strict;
   else if (f.mode == "relaxed") options.mode = TuneMode::relaxed;
   else throw InputError("--mode", 0, "--mode", "must be strict or relaxed, not '" + f.mode + "'");
-  if (f.trigger == "timer") options.trigger = UpdateTrigger::Kind::timer;
-  else if (f.trigger == "velocity") options.trigger = UpdateTrigger::Kind::velocity;
-  else if (f.trigger == "either") options.trigger = UpdateTrigger::Kind::either;
-  else throw InputError("--trigger", 0, "--trigger", "must be timer, velocity or either, not '" + f.trigger + "'");
+  options.trigger = parseTriggerKind(f.trigger);
   if (f.surrogate == "dwell") options.surrogate = SurrogateKind::dwell;
   else if (f.surrogate == "settle") options.surrogate = SurrogateKind::settle;
   else throw InputError("--surrogate", 0, "--surrogate", "must be dwell or settle, not '" + f.surrogate + "'");
   options.model = parseDriveModel(f.model);
-  if (!f.tol.empty()) options.tolerance = parseScalarFlag(f.tol, "--tol");
-  if (!(options.tolerance > 0)) throw InputError("--tol", 0, "--tol", "must be positive");
-  if (!f.torque_limit.empty()) {
-    options.torque_limit = parseVectorFlag(f.torque_limit, n, "--torque-limit");
-    if ((options.torque_limit.array() <= 0).any())
-      throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
-  }
-  if (!f.alpha.empty()) {
-    options.alpha = parseScalarFlag(f.alpha, "--alpha");
-    if (!(*options.alpha > 0) || !std::isfinite(*options.alpha))
-      throw InputError("--alpha", 0, "--alpha", "must be positive and finite");
-  }
+  options.tolerance = positiveScalarFlag(f.tol, "--tol", options.tolerance);
+  if (!f.torque_limit.empty()) options.torque_limit = parseTorqueLimit(f.torque_limit, n);
+  if (!f.alpha.empty()) options.alpha = parseAlphaFlag(f.alpha);
   if (!f.kp_range.empty()) options.bounds.kp_over_beta = parseRange(f.kp_range, "--kp-range");
   if (!f.kd_range.empty()) options.bounds.kd = parseRange(f.kd_range, "--kd-range");
   if (!f.period_range.empty()) options.bounds.period = parseRange(f.period_range, "--period-range");
@@ -63,26 +50,14 @@ int run(const TuneFlags& f) {
   if (f.holdout < 0) throw InputError("--holdout", 0, "--holdout", "must be non-negative");
   if (f.evaluations < 1) throw InputError("--evaluations", 0, "--evaluations", "must be at least 1");
   options.stage2_evaluations = f.evaluations;
-  if (!f.time_budget.empty()) {
-    options.stage2_cpu_seconds = parseScalarFlag(f.time_budget, "--time-budget");
-    if (!(options.stage2_cpu_seconds > 0)) throw InputError("--time-budget", 0, "--time-budget", "must be positive");
-  }
-  if (!f.max_horizon.empty()) {
-    options.max_horizon = parseScalarFlag(f.max_horizon, "--max-horizon");
-    if (!(options.max_horizon > 0)) throw InputError("--max-horizon", 0, "--max-horizon", "must be positive");
-  }
+  options.stage2_cpu_seconds = positiveScalarFlag(f.time_budget, "--time-budget", options.stage2_cpu_seconds);
+  options.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.max_horizon);
   options.threads = f.threads;
   options.global = !f.no_global;
   options.progress = !f.quiet;
 
-  ScenarioRequest request;
-  request.file = f.scenarios;
-  request.random = f.random;
-  request.seed = f.seed;
-  if (!f.q0.empty()) request.q0 = parseVectorFlag(f.q0, n, "--q0");
-  if (!f.qd.empty()) request.qd = parseVectorFlag(f.qd, n, "--qd");
-  const std::vector<Scenario> scenarios = resolveScenarios(request, arm);
-  const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.seed);
+  const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
+  const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.scenario.seed);
   const std::string out = prepareOutDir(f.output);
 
   const TuneResult result = tune(arm, scenarios, held_out, options);
@@ -105,11 +80,8 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   CLI::App* sub = app.add_subcommand("tune", "find the gains that converge fastest, verified in simulation");
   addArmFlags(sub, flags->arm);
   sub->add_option("--mode", flags->mode, "strict: impose (a)-(d); relaxed: report them only (default strict)");
-  sub->add_option("--scenarios", flags->scenarios, "scenario file: a YAML list of {q0, qd}");
-  sub->add_option("--random", flags->random, "N random start/target pairs over the joint domain");
-  sub->add_option("--seed", flags->seed, "seed of --random; held-out scenarios use seed + 1 (default 1)");
-  sub->add_option("--q0", flags->q0, "a start (with --qd), always part of the tuning set");
-  sub->add_option("--qd", flags->qd, "a target (with --q0)");
+  addScenarioFlags(sub, flags->scenario, "seed of --random; held-out scenarios use seed + 1 (default 1)",
+                   "a start (with --qd), always part of the tuning set", "a target (with --q0)");
   sub->add_option("--holdout", flags->holdout, "random held-out scenarios for verification (default 4)");
   sub->add_option("--torque-limit", flags->torque_limit, "largest commanded |u_j| on every scenario, L1,..,LN [Nm]");
   sub->add_option("--trigger", flags->trigger, "trigger to tune: timer|velocity|either (default timer)");

@@ -14,9 +14,8 @@ struct VerifyFlags {
   ArmFlags arm;
   GainFlags gains;
   OutputFlags output;
-  std::string scenarios, q0, qd, tol, torque_limit, model = "reduced", max_horizon;
-  std::optional<int> random;
-  std::uint64_t seed = 1;
+  ScenarioFlags scenario;
+  std::string tol, torque_limit, model = "reduced", max_horizon;
   unsigned threads = 0;
   bool progress = false;
 };
@@ -25,26 +24,13 @@ int run(const VerifyFlags& f) {
   const Arm arm = loadArm(f.arm);
   const int n = arm.dof();
   const GainSet set = resolveGainSet(f.gains, n);
-  ScenarioRequest request;
-  request.file = f.scenarios;
-  request.random = f.random;
-  request.seed = f.seed;
-  if (!f.q0.empty()) request.q0 = parseVectorFlag(f.q0, n, "--q0");
-  if (!f.qd.empty()) request.qd = parseVectorFlag(f.qd, n, "--qd");
-  const std::vector<Scenario> scenarios = resolveScenarios(request, arm);
+  const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
 
   VerificationOptions options;
   options.progress = f.progress;
-  if (!f.tol.empty()) options.run.tolerance = parseScalarFlag(f.tol, "--tol");
-  if (!(options.run.tolerance > 0)) throw InputError("--tol", 0, "--tol", "must be positive");
-  if (!f.torque_limit.empty()) {
-    options.run.torque_limit = parseVectorFlag(f.torque_limit, n, "--torque-limit");
-    if ((options.run.torque_limit.array() <= 0).any())
-      throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
-  }
-  if (!f.max_horizon.empty()) options.run.max_horizon = parseScalarFlag(f.max_horizon, "--max-horizon");
-  if (!(options.run.max_horizon > 0))
-    throw InputError("--max-horizon", 0, "--max-horizon", "must be positive");
+  options.run.tolerance = positiveScalarFlag(f.tol, "--tol", options.run.tolerance);
+  if (!f.torque_limit.empty()) options.run.torque_limit = parseTorqueLimit(f.torque_limit, n);
+  options.run.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.run.max_horizon);
   const ElasticJointPlant plant(arm, parseDriveModel(f.model));
   const std::string out = prepareOutDir(f.output);
 
@@ -65,11 +51,8 @@ const Registrar registrar({50, [](CLI::App& app) -> std::function<int()> {
   CLI::App* sub = app.add_subcommand("verify", "run a gain set in the full simulator on a scenario set");
   addArmFlags(sub, flags->arm);
   addGainFlags(sub, flags->gains, true);
-  sub->add_option("--scenarios", flags->scenarios, "scenario file: a YAML list of {q0, qd}");
-  sub->add_option("--random", flags->random, "N random start/target pairs over the joint domain");
-  sub->add_option("--seed", flags->seed, "seed of --random (default 1)");
-  sub->add_option("--q0", flags->q0, "a start (with --qd), added to the set");
-  sub->add_option("--qd", flags->qd, "a target (with --q0), added to the set");
+  addScenarioFlags(sub, flags->scenario, "seed of --random (default 1)", "a start (with --qd), added to the set",
+                   "a target (with --q0), added to the set");
   sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
   sub->add_option("--torque-limit", flags->torque_limit, "largest |u_j| the motors give, L1,..,LN [Nm]");
   sub->add_option("--model", flags->model, "reduced|complete (default reduced)");

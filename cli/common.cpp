@@ -1,5 +1,6 @@
 #include "cli/common.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -68,6 +69,31 @@ double parseScalarFlag(const std::string& text, const std::string& flag) {
   }
 }
 
+double positiveScalarFlag(const std::string& text, const std::string& flag, double fallback) {
+  const double value = text.empty() ? fallback : parseScalarFlag(text, flag);
+  if (!(value > 0)) throw InputError(flag, 0, flag, "must be positive");
+  return value;
+}
+
+Eigen::VectorXd parseTorqueLimit(const std::string& text, int n) {
+  const Eigen::VectorXd limit = parseVectorFlag(text, n, "--torque-limit");
+  if ((limit.array() <= 0).any()) throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
+  return limit;
+}
+
+double parseAlphaFlag(const std::string& text) {
+  const double alpha = parseScalarFlag(text, "--alpha");
+  if (!(alpha > 0) || !std::isfinite(alpha)) throw InputError("--alpha", 0, "--alpha", "must be positive and finite");
+  return alpha;
+}
+
+UpdateTrigger::Kind parseTriggerKind(const std::string& text) {
+  if (text == "timer") return UpdateTrigger::Kind::timer;
+  if (text == "velocity") return UpdateTrigger::Kind::velocity;
+  if (text == "either") return UpdateTrigger::Kind::either;
+  throw InputError("--trigger", 0, "--trigger", "must be timer, velocity or either, not '" + text + "'");
+}
+
 void addGainFlags(CLI::App* sub, GainFlags& flags, bool with_trigger) {
   sub->add_option("--kp", flags.kp, "K_P, diagonal: K1,K2,... or one value for all");
   sub->add_option("--kd", flags.kd, "K_D, diagonal");
@@ -101,12 +127,7 @@ GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
   if (have_kd && (set.gains.kd.array() < 0).any()) throw InputError("--kd", 0, "--kd", "K_D must be non-negative");
   if (have_beta && !(set.gains.beta > 0)) throw InputError("--beta", 0, "--beta", "β must be positive");
   if (!flags.gamma.empty()) set.gamma = parseScalarFlag(flags.gamma, "--gamma");
-  if (!flags.trigger.empty()) {
-    if (flags.trigger == "timer") set.trigger.kind = UpdateTrigger::Kind::timer;
-    else if (flags.trigger == "velocity") set.trigger.kind = UpdateTrigger::Kind::velocity;
-    else if (flags.trigger == "either") set.trigger.kind = UpdateTrigger::Kind::either;
-    else throw InputError("--trigger", 0, "--trigger", "must be timer, velocity or either, not '" + flags.trigger + "'");
-  }
+  if (!flags.trigger.empty()) set.trigger.kind = parseTriggerKind(flags.trigger);
   if (!flags.period.empty()) set.trigger.period = parseScalarFlag(flags.period, "--period");
   if (!flags.threshold.empty()) set.trigger.threshold = parseScalarFlag(flags.threshold, "--threshold");
   if (!flags.min_dwell.empty()) set.trigger.min_dwell = parseScalarFlag(flags.min_dwell, "--min-dwell");
@@ -136,6 +157,26 @@ DriveModel parseDriveModel(const std::string& text) {
   if (text == "reduced") return DriveModel::reduced;
   if (text == "complete") return DriveModel::complete;
   throw InputError("--model", 0, "--model", "must be reduced or complete, not '" + text + "'");
+}
+
+void addScenarioFlags(CLI::App* sub, ScenarioFlags& flags, const std::string& seed_help, const std::string& q0_help,
+                      const std::string& qd_help) {
+  sub->add_option("--scenarios", flags.file, "scenario file: a YAML list of {q0, qd}");
+  sub->add_option("--random", flags.random, "N random start/target pairs over the joint domain");
+  sub->add_option("--seed", flags.seed, seed_help);
+  sub->add_option("--q0", flags.q0, q0_help);
+  sub->add_option("--qd", flags.qd, qd_help);
+}
+
+std::vector<Scenario> resolveScenarioFlags(const ScenarioFlags& flags, const Arm& arm) {
+  ScenarioRequest request;
+  request.file = flags.file;
+  request.random = flags.random;
+  request.seed = flags.seed;
+  const int n = arm.dof();
+  if (!flags.q0.empty()) request.q0 = parseVectorFlag(flags.q0, n, "--q0");
+  if (!flags.qd.empty()) request.qd = parseVectorFlag(flags.qd, n, "--qd");
+  return resolveScenarios(request, arm);
 }
 
 }  // namespace ejtune::cli

@@ -4,14 +4,17 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "analysis/gain_set.hpp"
 #include "cli/subcommand.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm.hpp"
 #include "model/elastic_plant.hpp"
+#include "tuner/scenario_set.hpp"
 
 namespace ejtune::cli {
 
@@ -38,6 +41,14 @@ Arm loadArm(const ArmFlags& flags);
 Eigen::VectorXd parseVectorFlag(const std::string& text, int n, const std::string& flag);
 /// A scalar flag with `pi` expressions.
 double parseScalarFlag(const std::string& text, const std::string& flag);
+/// A scalar flag that must be positive (tolerances, horizons, budgets); `fallback` when not given.
+double positiveScalarFlag(const std::string& text, const std::string& flag, double fallback);
+/// --torque-limit L1,..,LN [Nm]: every limit positive.
+Eigen::VectorXd parseTorqueLimit(const std::string& text, int n);
+/// --alpha: the user's α, taken as an upper bound on ‖∂g/∂q‖₂; positive and finite.
+double parseAlphaFlag(const std::string& text);
+/// --trigger: timer|velocity|either.
+UpdateTrigger::Kind parseTriggerKind(const std::string& text);
 
 /// Gains and trigger flags (simulate, check, verify, region).
 struct GainFlags {
@@ -56,5 +67,17 @@ struct RunFlags {
 };
 void addRunFlags(CLI::App* sub, RunFlags& flags);
 DriveModel parseDriveModel(const std::string& text);
+
+/// The scenario set of tune and verify: --scenarios FILE, --random N, --seed S, --q0/--qd.
+struct ScenarioFlags {
+  std::string file, q0, qd;
+  std::optional<int> random;
+  std::uint64_t seed = 1;
+};
+/// The help of --seed, --q0 and --qd says what the set is for in that subcommand.
+void addScenarioFlags(CLI::App* sub, ScenarioFlags& flags, const std::string& seed_help, const std::string& q0_help,
+                      const std::string& qd_help);
+/// The set the flags name (resolveScenarios: a bad file or pair is an InputError).
+std::vector<Scenario> resolveScenarioFlags(const ScenarioFlags& flags, const Arm& arm);
 
 }  // namespace ejtune::cli
