@@ -153,12 +153,19 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
     if (want_static) m.push_back(s.static_map->margin);
     return m;
   };
-  // Computes whatever cheap verdict p still lacks (outside the lock: they may take milliseconds).
-  auto completeCheap = [&](LatticeIndex p, RegionSample& s) {
+  // The sample at p as far as it is known, with whatever cheap verdict it still lacks computed
+  // (outside the lock: they may take milliseconds).
+  auto withCheap = [&](LatticeIndex p) {
+    RegionSample s;
+    {
+      std::lock_guard<std::mutex> guard(lock);
+      if (auto hit = cache.find(p); hit != cache.end()) s = hit->second;
+    }
     s.index = p, s.x = options.x.at(p.i, R), s.y = options.y.at(p.j, R);
     const RegionSetting setting = settingAt(p);
     if (want_theory && !s.theory) s.theory = options.theory(setting);
     if (want_static && !s.static_map) s.static_map = options.static_map(setting);
+    return s;
   };
   auto store = [&](const RegionSample& s) {  // under the lock
     cache[s.index] = s;
@@ -180,12 +187,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
     const SamplerResult a = sampleAdaptively(
         sampler,
         [&](LatticeIndex p) -> std::optional<Margins> {
-          RegionSample s;
-          {
-            std::lock_guard<std::mutex> guard(lock);
-            if (auto hit = cache.find(p); hit != cache.end()) s = hit->second;
-          }
-          completeCheap(p, s);
+          const RegionSample s = withCheap(p);
           std::lock_guard<std::mutex> guard(lock);
           store(s);
           return cheapMargins(s);
@@ -204,12 +206,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
     const SamplerResult b = sampleAdaptively(
         sampler,
         [&](LatticeIndex p) -> std::optional<Margins> {
-          RegionSample s;
-          {
-            std::lock_guard<std::mutex> guard(lock);
-            if (auto hit = cache.find(p); hit != cache.end()) s = hit->second;
-          }
-          completeCheap(p, s);
+          RegionSample s = withCheap(p);
           auto v = simulatedVerdict(base, settingAt(p), options.cancel);
           if (!v) return std::nullopt;
           s.simulated = *v;
