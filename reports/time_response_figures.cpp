@@ -1,6 +1,7 @@
 #include "reports/time_response_figures.hpp"
 
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 namespace ejtune {
@@ -55,10 +56,17 @@ std::string updateMarks(const SimulationResult& run) {
   return s;
 }
 
-std::string plotJoints(const std::string& file, int n, int first_column, const std::string& title_format,
-                       const std::string& extra = "") {
-  return "plot for [i=1:" + std::to_string(n) + "] '" + file + "' using 1:(column(i+" +
-         std::to_string(first_column - 1) + ")) with lines lt i " + extra + "title sprintf('" + title_format + "', i)";
+// One curve per joint, each in its joint's colour (lt i): columns first_column.. of `file`, of its
+// data block `block` when given, drawn `with style` and the extra gnuplot options.
+std::string jointCurves(const std::string& file, int n, std::optional<int> block, int first_column,
+                        const std::string& style, const std::string& extra, const std::string& title_format) {
+  return "for [i=1:" + std::to_string(n) + "] '" + file + "'" + (block ? " index " + std::to_string(*block) : "") +
+         " using 1:(column(i+" + std::to_string(first_column - 1) + ")) with " + style + " lt i " +
+         (extra.empty() ? "" : extra + " ") + "title sprintf('" + title_format + "', i)";
+}
+
+std::string plotJoints(const std::string& file, int n, int first_column, const std::string& title_format) {
+  return "plot " + jointCurves(file, n, std::nullopt, first_column, "lines", "", title_format);
 }
 
 // u_i (or θ_{d,i}) is held from one update to the next: rows (t, value) with the first at
@@ -78,7 +86,6 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
   const SimulationResult& run = *input.run;
   const TimeSeries& series = run.series;
   const int n = series.dof;
-  const std::string N = std::to_string(n);
   const Eigen::VectorXd& qd = input.q_desired;
   std::vector<Figure> figures;
   const std::string marks = updateMarks(run);
@@ -138,9 +145,9 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
       f.data = {{f.name + ".dat", data}};
       const std::string file = f.name + ".dat";
       f.body = "set title " + gnuplotQuote(input.label + ": learned u_i vs g(q_d)") +
-               "\nset xlabel 't [s]'\nset ylabel 'torque [Nm]'\n" + marks + "plot for [i=1:" + N + "] '" + file +
-               "' index 0 using 1:(column(i+1)) with steps lt i title sprintf('u_{%d}', i), for [i=1:" + N + "] '" +
-               file + "' index 1 using 1:(column(i+1)) with lines lt i dt 2 lw 1.5 title sprintf('g_{%d}(q_d)', i)\n";
+               "\nset xlabel 't [s]'\nset ylabel 'torque [Nm]'\n" + marks + "plot " +
+               jointCurves(file, n, 0, 2, "steps", "", "u_{%d}") + ", " +
+               jointCurves(file, n, 1, 2, "lines", "dt 2 lw 1.5", "g_{%d}(q_d)") + "\n";
       figures.push_back(std::move(f));
     }
     {  // θ_{d,i} against q_d (seed Figure 15)
@@ -157,11 +164,10 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
       f.data = {{f.name + ".dat", data}};
       const std::string file = f.name + ".dat";
       f.body = "set title " + gnuplotQuote(input.label + ": θ_d vs q_d") +
-               "\nset xlabel 't [s]'\nset ylabel 'position [rad]'\n" + marks + "plot for [i=1:" + N + "] '" + file +
-               "' index 0 using 1:(column(i+1)) with steps lt i title sprintf('θ_{d,%d}', i), for [i=1:" + N + "] '" +
-               file + "' index 1 using 1:(column(i+1)) with lines lt i dt 2 lw 1.5 title sprintf('q_{d,%d}', i), for [i=1:" +
-               N + "] '" + file + "' index 1 using 1:(column(i+" + std::to_string(1 + n) +
-               ")) with lines lt i dt 3 lw 1.5 title sprintf('limit %d', i)\n";
+               "\nset xlabel 't [s]'\nset ylabel 'position [rad]'\n" + marks + "plot " +
+               jointCurves(file, n, 0, 2, "steps", "", "θ_{d,%d}") + ", " +
+               jointCurves(file, n, 1, 2, "lines", "dt 2 lw 1.5", "q_{d,%d}") + ", " +
+               jointCurves(file, n, 1, 2 + n, "lines", "dt 3 lw 1.5", "limit %d") + "\n";
       figures.push_back(std::move(f));
     }
   }
@@ -177,9 +183,9 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
     f.data = {{f.name + ".dat", a.str() + "\n\n" + b.str()}};
     const std::string file = f.name + ".dat";
     f.body = "set title " + gnuplotQuote(input.label + ": PD vs iterative scheme") +
-             "\nset xlabel 't [s]'\nset ylabel 'q_{d,i} − q_i [rad]'\n" + marks + "plot for [i=1:" + N + "] '" + file +
-             "' index 0 using 1:(column(i+1)) with lines lt i title sprintf('iterative %d', i), for [i=1:" + N + "] '" +
-             file + "' index 1 using 1:(column(i+1)) with lines lt i dt 2 title sprintf('PD %d', i)\n";
+             "\nset xlabel 't [s]'\nset ylabel 'q_{d,i} − q_i [rad]'\n" + marks + "plot " +
+             jointCurves(file, n, 0, 2, "lines", "", "iterative %d") + ", " +
+             jointCurves(file, n, 1, 2, "lines", "dt 2", "PD %d") + "\n";
     figures.push_back(std::move(f));
   }
   return figures;
