@@ -12,22 +12,11 @@
 
 #include "model/arm.hpp"
 #include "tests/test_arms.hpp"
-#include "model/arm_file.hpp"
 
 namespace ejtune {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-// The arms under test: uniform (the seed), off-axis centres of mass with explicit inertias and
-// rotor masses, a single link, and the 4R example arm of arms/.
-Arm seedArm() { return test_arms::seed(); }
-
-Arm offAxisArm() { return test_arms::offAxis(); }
-
-Arm exampleArm() { return loadArmFile(EJTUNE_SOURCE_DIR "/arms/planar-4r-offaxis.yaml"); }
-
-std::vector<Arm> armsUnderTest() { return {seedArm(), offAxisArm(), exampleArm()}; }
 
 // U = g0 Σ_i (m_i y(com_i) + m_r,i y(o_i)), from the geometry alone (SPEC §1).
 double pointMassPotential(const Arm& arm, const Eigen::VectorXd& q) {
@@ -59,7 +48,7 @@ double torqueScale(const Arm& arm) {
 
 TEST(ModelGravity, PotentialIsThePointMassSumUpToAConstant) {
   std::mt19937 rng(11);
-  for (const Arm& arm : armsUnderTest()) {
+  for (const Arm& arm : test_arms::planarArms()) {
     const int n = arm.dof();
     const double offset = arm.rigid->potential(Eigen::VectorXd::Zero(n)) -
                           pointMassPotential(arm, Eigen::VectorXd::Zero(n));
@@ -75,7 +64,7 @@ TEST(ModelGravity, PotentialIsThePointMassSumUpToAConstant) {
 TEST(ModelGravity, GravityIsTheGradientOfThePotential) {
   std::mt19937 rng(12);
   const double h = 1e-5;
-  for (const Arm& arm : armsUnderTest()) {
+  for (const Arm& arm : test_arms::planarArms()) {
     const int n = arm.dof();
     for (int trial = 0; trial < 50; ++trial) {
       const Eigen::VectorXd q = randomConfiguration(rng, n);
@@ -98,7 +87,7 @@ TEST(ModelGravity, GravityIsTheGradientOfThePotential) {
 TEST(ModelGravity, GravityJacobianIsTheDerivativeOfGravityAndSymmetric) {
   std::mt19937 rng(13);
   const double h = 1e-5;
-  for (const Arm& arm : armsUnderTest()) {
+  for (const Arm& arm : test_arms::planarArms()) {
     const int n = arm.dof();
     for (int trial = 0; trial < 50; ++trial) {
       const Eigen::VectorXd q = randomConfiguration(rng, n);
@@ -140,7 +129,7 @@ TEST(ModelGravity, SingleLinkClosedForm) {
 // (φ_i = π/2), ∂g/∂q_km = −g0 Σ_{j ≥ max(k,m)} A_j with A = (17.5, 8.75, 2.5) kg·m (A_j: the
 // link's own first moment m_j l_j/2 plus l_j times the mass beyond it).
 TEST(ModelGravity, SeedArmStraightUpAndDown) {
-  const Arm arm = seedArm();
+  const Arm arm = test_arms::seed();
   Eigen::Matrix3d expected;
   expected << 28.75, 11.25, 2.5, 11.25, 11.25, 2.5, 2.5, 2.5, 2.5;
   expected *= -9.81;

@@ -13,21 +13,13 @@
 #include <random>
 
 #include "model/arm.hpp"
-#include "tests/test_arms.hpp"
 #include "model/arm_file.hpp"
+#include "tests/test_arms.hpp"
 
 namespace ejtune {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-Arm seedArm() { return test_arms::seed(); }
-
-Arm offAxisArm() { return test_arms::offAxis(); }
-
-Arm exampleArm() { return loadArmFile(EJTUNE_SOURCE_DIR "/arms/planar-4r-offaxis.yaml"); }
-
-std::vector<Arm> armsUnderTest() { return {seedArm(), offAxisArm(), exampleArm()}; }
 
 Eigen::VectorXd randomVector(std::mt19937& rng, int n, double half_width) {
   std::uniform_real_distribution<double> value(-half_width, half_width);
@@ -95,7 +87,7 @@ Eigen::VectorXd coriolis(const Arm& arm, const Eigen::VectorXd& q, const Eigen::
 
 TEST(ModelInertia, MassMatrixMatchesFiniteDifferencePointJacobians) {
   std::mt19937 rng(21);
-  for (const Arm& arm : armsUnderTest()) {
+  for (const Arm& arm : test_arms::planarArms()) {
     for (int trial = 0; trial < 30; ++trial) {
       const Eigen::VectorXd q = randomVector(rng, arm.dof(), kPi);
       const Eigen::MatrixXd M = massMatrix(arm, q), expected = referenceMassMatrix(arm, q);
@@ -107,7 +99,7 @@ TEST(ModelInertia, MassMatrixMatchesFiniteDifferencePointJacobians) {
 
 TEST(ModelInertia, MassMatrixIsSymmetricPositiveDefinite) {
   std::mt19937 rng(22);
-  for (const Arm& arm : armsUnderTest()) {
+  for (const Arm& arm : test_arms::planarArms()) {
     for (int trial = 0; trial < 50; ++trial) {
       const Eigen::MatrixXd M = massMatrix(arm, randomVector(rng, arm.dof(), kPi));
       EXPECT_LE((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-14 * M.norm()) << arm.name;
@@ -145,7 +137,7 @@ TEST(ModelInertia, TwoLinkClosedForm) {
 TEST(ModelInertia, CoriolisMatchesChristoffelSymbolsOfTheMassMatrix) {
   std::mt19937 rng(24);
   const double h = 1e-6;
-  for (const Arm& arm : armsUnderTest()) {
+  for (const Arm& arm : test_arms::planarArms()) {
     const int n = arm.dof();
     for (int trial = 0; trial < 30; ++trial) {
       const Eigen::VectorXd q = randomVector(rng, n, kPi), qdot = randomVector(rng, n, 3.0);
@@ -171,7 +163,7 @@ TEST(ModelInertia, CoriolisMatchesChristoffelSymbolsOfTheMassMatrix) {
 TEST(ModelInertia, PassivityIdentity) {
   std::mt19937 rng(25);
   const double h = 1e-6;
-  for (const Arm& arm : armsUnderTest()) {
+  for (const Arm& arm : test_arms::planarArms()) {
     const int n = arm.dof();
     for (int trial = 0; trial < 50; ++trial) {
       const Eigen::VectorXd q = randomVector(rng, n, kPi), qdot = randomVector(rng, n, 3.0);
@@ -186,7 +178,7 @@ TEST(ModelInertia, PassivityIdentity) {
 // c is quadratic in q̇: c(q, 0) = 0 and c(q, s q̇) = s² c(q, q̇).
 TEST(ModelInertia, CoriolisIsQuadraticInTheRates) {
   std::mt19937 rng(26);
-  for (const Arm& arm : armsUnderTest()) {
+  for (const Arm& arm : test_arms::planarArms()) {
     const int n = arm.dof();
     const Eigen::VectorXd q = randomVector(rng, n, kPi), qdot = randomVector(rng, n, 2.0);
     EXPECT_LE(coriolis(arm, q, Eigen::VectorXd::Zero(n)).cwiseAbs().maxCoeff(), 0.0);
@@ -198,7 +190,7 @@ TEST(ModelInertia, CoriolisIsQuadraticInTheRates) {
 // With g0 = 0 the free rigid arm M q̈ + c = 0 conserves ½ q̇ᵀ M q̇. Integrated here with Odeint.
 TEST(ModelInertia, FreeRigidArmConservesKineticEnergy) {
   namespace odeint = boost::numeric::odeint;
-  for (Arm arm : armsUnderTest()) {
+  for (Arm arm : test_arms::planarArms()) {
     arm.gravity = 0.0;
     rebuildPlanarModel(arm);
     const int n = arm.dof();

@@ -1,8 +1,12 @@
-// Arms shared by the model and plant tests: the seed arm (SPEC §1) built in code, and an arm with
-// off-axis centres of mass, explicit inertias and rotor masses, which exercises every term.
+// Arms shared by the model and plant tests: the seed arm (SPEC §1) built in code, an arm with
+// off-axis centres of mass, explicit inertias and rotor masses, which exercises every term, and
+// the 4R example arm of arms/.
 #pragma once
 
+#include <vector>
+
 #include "model/arm.hpp"
+#include "model/arm_file.hpp"
 
 namespace ejtune::test_arms {
 
@@ -22,5 +26,11 @@ inline Arm offAxis(const Eigen::Vector3d& reduction = Eigen::Vector3d::Constant(
   rebuildPlanarModel(arm);
   return arm;
 }
+
+/// arms/planar-4r-offaxis.yaml, read as a user's file is.
+inline Arm example4r() { return loadArmFile(EJTUNE_SOURCE_DIR "/arms/planar-4r-offaxis.yaml"); }
+
+/// The planar arms the model tests run every check on.
+inline std::vector<Arm> planarArms() { return {seed(), offAxis(), example4r()}; }
 
 }  // namespace ejtune::test_arms
