@@ -6,7 +6,8 @@
 # Both run as whole processes (start-up included), several repetitions each.
 #
 # Usage: bench/compare_scipy.sh [BUILD_DIR]        (default: build)
-# Environment: RUNS (default 10), WARMUP (default 1), ARM (default arms/seed-3r.yaml),
+# Environment: RUNS per round (default 10), ROUNDS (default 3), WARMUP (default 1),
+#              ARM (default arms/seed-3r.yaml),
 #              PYTHON (default /usr/bin/python3: Debian's, which has NumPy/SciPy/PyYAML).
 #              NO_HYPERFINE=1 forces the plain bash timing loop.
 # Prints both mean wall times, the ratio scipy/ejtune and the largest relative difference of
@@ -21,6 +22,7 @@ ARM="${ARM:-$ROOT/arms/seed-3r.yaml}"
 PYTHON="${PYTHON:-/usr/bin/python3}"
 REFERENCE="$ROOT/bench/reference/elastic_arm.py"
 RUNS="${RUNS:-10}"
+ROUNDS="${ROUNDS:-3}"
 WARMUP="${WARMUP:-1}"
 
 die() { echo "compare_scipy.sh: $*" >&2; exit 2; }
@@ -46,16 +48,25 @@ quote() { local out="" a; for a in "$@"; do out+="$(printf '%q' "$a") "; done; e
 
 if [[ -z "${NO_HYPERFINE:-}" ]] && command -v hyperfine > /dev/null; then
   # -N: each command is exec'd directly (no shell whose start-up hyperfine would have to
-  # subtract); their output goes to /dev/null.
-  hyperfine -N --output=null --style basic --warmup "$WARMUP" --runs "$RUNS" --export-json "$WORK/timing.json" \
-    -n ejtune "$(quote "${EJ_CMD[@]}")" \
-    -n scipy "$(quote "${PY_CMD[@]}")" >&2
-  # The median is the headline: on a shared or virtual machine a few runs are hit by other work,
-  # and they move the mean by more than the 1-ms differences this measures.
-  read -r T_EJ T_PY M_EJ M_PY < <("$PYTHON" - "$WORK/timing.json" <<'EOF'
-import json, sys
-r = {x["command"]: x for x in json.load(open(sys.argv[1]))["results"]}
-print(r["ejtune"]["mean"], r["scipy"]["mean"], r["ejtune"]["median"], r["scipy"]["median"])
+  # subtract); their output goes to /dev/null. ROUNDS alternate the two, so that both see the
+  # same states of a shared or virtual machine (whole batches shift by several ms there); the
+  # headline is the ratio of the medians over all runs, which single hits do not move.
+  for ((round = 1; round <= ROUNDS; round++)); do
+    hyperfine -N --output=null --style basic --warmup "$WARMUP" --runs "$RUNS" \
+      --export-json "$WORK/timing-$round.json" \
+      -n ejtune "$(quote "${EJ_CMD[@]}")" \
+      -n scipy "$(quote "${PY_CMD[@]}")" >&2
+  done
+  read -r T_EJ T_PY M_EJ M_PY ROUND_RATIOS < <("$PYTHON" - "$WORK"/timing-*.json <<'EOF'
+import json, statistics, sys
+times = {"ejtune": [], "scipy": []}
+ratios = []
+for path in sys.argv[1:]:
+    r = {x["command"]: x for x in json.load(open(path))["results"]}
+    for k in times: times[k] += r[k]["times"]
+    ratios.append("%.0f" % (r["scipy"]["median"] / r["ejtune"]["median"]))
+print(statistics.mean(times["ejtune"]), statistics.mean(times["scipy"]),
+      statistics.median(times["ejtune"]), statistics.median(times["scipy"]), ",".join(ratios))
 EOF
 )
   TIMER=hyperfine
@@ -71,16 +82,18 @@ else
   }
   T_EJ=$(mean_seconds "${EJ_CMD[@]}")
   T_PY=$(mean_seconds "${PY_CMD[@]}")
-  M_EJ=$T_EJ M_PY=$T_PY  # the plain loop keeps no per-run times
+  M_EJ=$T_EJ M_PY=$T_PY ROUNDS=1 ROUND_RATIOS=-  # the plain loop keeps no per-run times
   TIMER="bash loop"
 fi
 
-"$PYTHON" - "$WORK/ejtune.json" "$WORK/scipy.json" "$T_EJ" "$T_PY" "$M_EJ" "$M_PY" "$RUNS" "$TIMER" <<'EOF'
+"$PYTHON" - "$WORK/ejtune.json" "$WORK/scipy.json" "$T_EJ" "$T_PY" "$M_EJ" "$M_PY" "$RUNS" "$TIMER" \
+  "$ROUNDS" "$ROUND_RATIOS" <<'EOF'
 import json, sys
 ej, py = (json.load(open(p)) for p in sys.argv[1:3])
 t_ej, t_py, m_ej, m_py = (float(x) for x in sys.argv[3:7])
-runs, timer = sys.argv[7], sys.argv[8]
-print("scenario: seed high (T = 3 s, 12 s), %s runs each, timed with %s" % (runs, timer))
+runs, timer, rounds, round_ratios = sys.argv[7:11]
+print("scenario: seed high (T = 3 s, 12 s), %s rounds of %s runs each, timed with %s" % (rounds, runs, timer))
+print("ratio of medians per round:               %s" % round_ratios)
 print("ejtune simulate wall time, median / mean: %.4f s / %.4f s" % (m_ej, t_ej))
 print("scipy reference wall time, median / mean: %.4f s / %.4f s" % (m_py, t_py))
 print("ratio scipy/ejtune, medians:              %.1f" % (m_py / m_ej))
