@@ -38,6 +38,7 @@ nlohmann::json SimulationResult::toJson() const {
     j["divergence_reason"] = divergence_reason;
   }
   if (!stop_reason.empty()) j["stopped"] = stop_reason;
+  if (cut_off) j["cut_off"] = true;
   j["peak_torque"] = toJsonArray(peak_torque);
   j["peak_demanded_torque"] = toJsonArray(peak_demanded_torque);
   j["torque_limited"] = torque_limited;
@@ -56,6 +57,8 @@ std::string SimulationResult::briefReport() const {
     s << "stopped at t = " << final_time << " s (" << stop_reason << ")";
   else if (converged)
     s << "converged at t = " << *convergence_time << " s";
+  else if (cut_off)
+    s << "still outside the band at t = " << final_time << " s, past the cut-off";
   else
     s << "did not converge within " << final_time << " s";
   s << ", " << updates.size() << " updates, final error " << final_error << " rad, peak torque [";

@@ -41,6 +41,7 @@ struct SimulationResult {
   std::optional<double> divergence_time;
   std::string divergence_reason;
   std::string stop_reason;                  ///< set when the run ended before the horizon without diverging
+  bool cut_off = false;                     ///< ended early, out of the band past SimulationOptions::converge_by
   Eigen::VectorXd peak_torque;              ///< max |u_j| applied over the run
   Eigen::VectorXd peak_demanded_torque;     ///< max |u_j| before any torque limit
   bool torque_limited = false;              ///< the limit clipped u at some point

@@ -119,6 +119,7 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
   double next_timer = (learns && trigger.hasTimer()) ? trigger.period : inf;
   double dt = 1e-4;
   const double time_eps = 1e-12 * std::max(1.0, options.duration);
+  bool settled_early = false;  // stop_when_converged ended the run
 
   while (t < options.duration - time_eps && !result.diverged) {
     if (options.cancel && options.cancel->load()) {
@@ -153,6 +154,15 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
       break;
     }
 
+    const double since = observer.settledSince();
+    if (t > options.converge_by && std::isnan(since)) {
+      result.cut_off = true;
+      break;
+    }
+    if (options.stop_when_converged && !std::isnan(since) && t - since >= settleWindow(trigger, learns) - time_eps) {
+      settled_early = true;
+      break;
+    }
     if (!learns || t >= options.duration - time_eps) continue;
     double motor_speed = 0.0;
     for (int i = 3 * n; i < 4 * n; ++i) motor_speed += x[i] * x[i];
@@ -182,7 +192,7 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
                                       options.torque_limit.array() * (1.0 + 1e-12)).any();
   const double since = observer.settledSince();
   if (!result.diverged && !std::isnan(since) &&
-      t - since >= settleWindow(trigger, learns) - time_eps && t >= options.duration - time_eps) {
+      t - since >= settleWindow(trigger, learns) - time_eps && (settled_early || t >= options.duration - time_eps)) {
     result.converged = true;
     result.convergence_time = since;
   }

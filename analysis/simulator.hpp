@@ -25,6 +25,15 @@ struct SimulationOptions {
   bool record_series = false;   ///< keep the time series (for CSV and figures)
   double speed_limit = 1e4;     ///< |q̇|, |θ̇| beyond this [rad/s] is a runaway: diverged
   long max_steps = 20'000'000;  ///< integration budget; exhausting it ends the run as diverged
+  /// End the run as soon as it is converged in the sense of SPEC §2 for a horizon ending now
+  /// (‖q − q_d‖∞ ≤ tolerance for a whole settle window): what a run of exactly that horizon would
+  /// report. A search that only needs t_c stops paying for the rest of the horizon; final_time then
+  /// says where the run ended.
+  bool stop_when_converged = false;
+  /// A search that ranks candidates needs no run whose t_c is later than this [s]: past it, the
+  /// run ends at the first step outside the band (its t_c is then certainly later) and reports
+  /// cut_off. A run with t_c ≤ converge_by is simulated exactly as without it.
+  double converge_by = std::numeric_limits<double>::infinity();
   const std::atomic<bool>* cancel = nullptr;  ///< set to stop early (Ctrl-C); the run so far is kept
 };
 

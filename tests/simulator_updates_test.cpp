@@ -91,6 +91,42 @@ TEST(SimulatorUpdates, ConvergenceTimeIsAsDefined) {
   }
 }
 
+// The early ends a search uses keep the definition: stop_when_converged ends the run one settle
+// window (max(2T, 2 s)) after t_c with the same t_c; converge_by past t_c changes nothing, and
+// before t_c cuts the run while it is still outside the band.
+TEST(SimulatorUpdates, EarlyEndsKeepTheConvergenceTime) {
+  const SimulationResult full = runIterative(seedArm(), kHighGains, timerOptions(40.0));
+  ASSERT_TRUE(full.converged);
+  const double t_c = *full.convergence_time, window = 6.0;
+
+  SimulationOptions stop = timerOptions(40.0);
+  stop.stop_when_converged = true;
+  const SimulationResult stopped = runIterative(seedArm(), kHighGains, stop);
+  ASSERT_TRUE(stopped.converged);
+  EXPECT_DOUBLE_EQ(*stopped.convergence_time, t_c);
+  EXPECT_GE(stopped.final_time, t_c + window - 1e-9);
+  EXPECT_LE(stopped.final_time, t_c + window + stop.max_step);
+
+  SimulationOptions late = timerOptions(40.0);
+  late.converge_by = t_c + 0.5;
+  const SimulationResult after = runIterative(seedArm(), kHighGains, late);
+  EXPECT_TRUE(after.converged);
+  EXPECT_FALSE(after.cut_off);
+  EXPECT_DOUBLE_EQ(*after.convergence_time, t_c);
+  EXPECT_EQ(after.updates.size(), full.updates.size());
+  EXPECT_DOUBLE_EQ(after.final_time, full.final_time);
+
+  SimulationOptions early = timerOptions(40.0);
+  early.converge_by = t_c - 0.5;
+  const SimulationResult cut = runIterative(seedArm(), kHighGains, early);
+  EXPECT_TRUE(cut.cut_off);
+  EXPECT_FALSE(cut.converged);
+  EXPECT_FALSE(cut.diverged);
+  EXPECT_GT(cut.final_time, t_c - 0.5);
+  EXPECT_LT(cut.final_time, t_c);
+  EXPECT_GT((cut.final_q - kQd).cwiseAbs().maxCoeff(), stop.tolerance);
+}
+
 // velocity: an iteration ends at the first step end with ‖θ̇‖ < thr once it has lasted min_dwell.
 // either: the same, or at T, whichever comes first.
 TEST(SimulatorUpdates, VelocityAndEitherTriggersFireAsDefined) {
