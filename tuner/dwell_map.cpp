@@ -4,6 +4,39 @@
 
 namespace ejtune {
 
+namespace {
+
+// e^F through a diagonal similarity D⁻¹FD (Parlett–Reinsch balancing, powers of 2, so exact):
+// e^F = D e^{D⁻¹FD} D⁻¹. The closed loop of a light link on a stiff joint has ‖A‖₁ ~ k/m ~ 10⁶
+// while its rates are ~10³; balancing brings the norm near the latter, which saves the scaling
+// and squaring ~10 squarings and the rounding they amplify.
+Eigen::MatrixXd balancedExp(Eigen::MatrixXd F) {
+  const Eigen::Index m = F.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(m);
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    bool converged = true;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      double column = F.col(i).cwiseAbs().sum() - std::abs(F(i, i));
+      double row = F.row(i).cwiseAbs().sum() - std::abs(F(i, i));
+      if (column == 0.0 || row == 0.0) continue;
+      const double before = column + row;
+      double f = 1.0;
+      while (column < 0.5 * row) column *= 4.0, row *= 0.25, f *= 2.0;
+      while (column >= 2.0 * row) column *= 0.25, row *= 4.0, f *= 0.5;
+      if (column + row < 0.95 * before) {
+        converged = false;
+        d[i] *= f;
+        F.row(i) /= f;
+        F.col(i) *= f;
+      }
+    }
+    if (converged) break;
+  }
+  return d.asDiagonal() * F.exp() * d.cwiseInverse().asDiagonal();
+}
+
+}  // namespace
+
 Eigen::MatrixXd dwellIterationMap(const LinearizedPlant& linear, const Eigen::VectorXd& kp_over_beta,
                                   const Eigen::VectorXd& kd, double period, double ramp) {
   const int n = static_cast<int>(kd.size());
@@ -17,27 +50,25 @@ Eigen::MatrixXd dwellIterationMap(const LinearizedPlant& linear, const Eigen::Ve
   Eigen::MatrixXd end_state(4 * n, 6 * n);  // ξ(T) = end_state · [ξ0; c; e]
   const double ramp_part = ramp > 0.0 ? std::min(ramp, period) : 0.0;
   if (ramp_part > 0.0) {
-    // Phase 1, t ∈ [0, S'] with S' = min(S, T): augmented state [ξ, c, z0, z1, z2, z3], z_k = e t^k/k!,
-    // s(t) e = (6/S²) z2 − (12/S³) z3.
-    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(9 * n, 9 * n);
+    // Phase 1, t ∈ [0, S'] with S' = min(S, T). Van Loan: exp of [[A, B, 0, 0, 0], [0, 0, I, 0, 0],
+    // [0, 0, 0, I, 0], [0, 0, 0, 0, I], 0] over S' holds Φ = e^{AS'} and, in its top block row,
+    // Γ_k = ∫_0^{S'} e^{A(S'−t)} B t^k/k! dt, k = 0..3. With s(t) e = (6/S²)(t²/2) e − (12/S³)(t³/6) e:
+    //   ξ(S') = Φ ξ0 + Γ_0 c + ((6/S²) Γ_2 − (12/S³) Γ_3) e.
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(8 * n, 8 * n);
     F.topLeftCorner(4 * n, 4 * n) = A;
     F.block(0, 4 * n, 4 * n, n) = B;
-    F.block(0, 7 * n, 4 * n, n) = (6.0 / (ramp * ramp)) * B;
-    F.block(0, 8 * n, 4 * n, n) = (-12.0 / (ramp * ramp * ramp)) * B;
-    F.block(6 * n, 5 * n, n, n) = I;  // ż1 = z0
-    F.block(7 * n, 6 * n, n, n) = I;  // ż2 = z1
-    F.block(8 * n, 7 * n, n, n) = I;  // ż3 = z2
-    const Eigen::MatrixXd E = (F * ramp_part).exp();
-    // ξ(S') from [ξ0, c, e] (z1 = z2 = z3 = 0 at t = 0, z0 = e).
+    for (int k = 0; k < 3; ++k) F.block((4 + k) * n, (5 + k) * n, n, n) = I;
+    const Eigen::MatrixXd E = balancedExp(F * ramp_part).topRows(4 * n);
     Eigen::MatrixXd after_ramp(4 * n, 6 * n);
-    after_ramp << E.topLeftCorner(4 * n, 4 * n), E.block(0, 4 * n, 4 * n, n), E.block(0, 5 * n, 4 * n, n);
+    after_ramp << E.leftCols(4 * n), E.middleCols(4 * n, n),
+        (6.0 / (ramp * ramp)) * E.middleCols(6 * n, n) - (12.0 / (ramp * ramp * ramp)) * E.middleCols(7 * n, n);
     end_state = after_ramp;
     if (period > ramp_part) {
       // Phase 2, constant input c + e over T − S.
       Eigen::MatrixXd G = Eigen::MatrixXd::Zero(5 * n, 5 * n);
       G.topLeftCorner(4 * n, 4 * n) = A;
       G.topRightCorner(4 * n, n) = B;
-      const Eigen::MatrixXd H = (G * (period - ramp_part)).exp();
+      const Eigen::MatrixXd H = balancedExp(G * (period - ramp_part));
       const Eigen::MatrixXd Phi = H.topLeftCorner(4 * n, 4 * n), Gamma = H.topRightCorner(4 * n, n);
       end_state = Phi * after_ramp;
       end_state.middleCols(4 * n, n) += Gamma;
@@ -47,7 +78,7 @@ Eigen::MatrixXd dwellIterationMap(const LinearizedPlant& linear, const Eigen::Ve
     Eigen::MatrixXd G = Eigen::MatrixXd::Zero(5 * n, 5 * n);
     G.topLeftCorner(4 * n, 4 * n) = A;
     G.topRightCorner(4 * n, n) = B;
-    const Eigen::MatrixXd H = (G * period).exp();
+    const Eigen::MatrixXd H = balancedExp(G * period);
     end_state << H.topLeftCorner(4 * n, 4 * n), H.topRightCorner(4 * n, n), H.topRightCorner(4 * n, n);
   }
 
