@@ -64,4 +64,9 @@ ClosedLoopModes closedLoopModes(const Eigen::MatrixXd& A) {
   return modes;
 }
 
+double fastestRate(const LinearizedPlant& linear) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(linear.state_jacobian, /*computeEigenvectors=*/false);
+  return solver.eigenvalues().cwiseAbs().maxCoeff();
+}
+
 }  // namespace ejtune

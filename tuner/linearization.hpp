@@ -38,4 +38,9 @@ struct ClosedLoopModes {
 
 ClosedLoopModes closedLoopModes(const Eigen::MatrixXd& A);
 
+/// The plant's fastest natural rate max |λ(∂f/∂x)| [rad/s] (motor open, u held at g(q_d)): for
+/// an elastic joint about √(k_i/m_ii), a light wrist link on a stiff drive making it large. An
+/// explicit integrator's step is tied to it, so the step budget of a sensible run scales with it.
+double fastestRate(const LinearizedPlant& linear);
+
 }  // namespace ejtune

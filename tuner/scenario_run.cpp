@@ -18,6 +18,8 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
   options.absolute_tolerance = settings.absolute_tolerance;
   options.relative_tolerance = settings.relative_tolerance;
   options.cancel = settings.cancel;
+  options.stop_when_converged = settings.stop_when_converged;
+  options.converge_by = settings.converge_by;
   const double window = settleWindow(set.trigger, true);
   const Eigen::VectorXd x0 = plant.restingState(scenario.q0);
 
@@ -51,9 +53,10 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
     outcome.peak_deflection = r.peak_deflection;
     outcome.final_error = r.final_error;
     outcome.last_update_error = r.updates.empty() ? 0.0 : r.updates.back().error;
-    outcome.horizon = horizon;
+    outcome.cut_off = r.cut_off;
+    outcome.horizon = r.cut_off ? r.final_time : horizon;
     const bool cancelled = settings.cancel && settings.cancel->load();
-    if (r.converged || r.diverged || !r.stop_reason.empty() || cancelled || !settings.adaptive ||
+    if (r.converged || r.diverged || r.cut_off || !r.stop_reason.empty() || cancelled || !settings.adaptive ||
         horizon >= settings.max_horizon)
       break;
     // Still within the band at the end but not yet for a whole window: just long enough to
@@ -92,6 +95,7 @@ nlohmann::json ScenarioOutcome::toJson() const {
     j["divergence_reason"] = divergence_reason;
   }
   if (!stop_reason.empty()) j["stop_reason"] = stop_reason;
+  if (cut_off) j["cut_off"] = true;
   return j;
 }
 
@@ -111,6 +115,8 @@ std::string ScenarioOutcome::briefReport() const {
     s << "converged at t = " << *convergence_time << " s after " << iterations << " iterations";
   else if (!stop_reason.empty())
     s << "stopped early: " << stop_reason;
+  else if (cut_off)
+    s << "still outside the band at t = " << horizon << " s, past the cut-off";
   else
     s << "not converged within " << horizon << " s (final error " << final_error << " rad)";
   s << "; peak torque " << vec(peak_demanded_torque, 4) << " Nm" << (within_torque_limit ? "" : " ABOVE THE LIMIT")

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -25,6 +26,8 @@ struct RunSettings {
   double absolute_tolerance = 1e-9; ///< integrator
   double relative_tolerance = 1e-9; ///< integrator
   double max_steps_per_second = 0.0; ///< integrator budget per simulated second (0: the simulator's)
+  bool stop_when_converged = false; ///< end each run once converged is decided (SimulationOptions)
+  double converge_by = std::numeric_limits<double>::infinity();  ///< SimulationOptions::converge_by
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -37,6 +40,7 @@ struct ScenarioOutcome {
   std::optional<double> divergence_time;
   std::string divergence_reason;
   std::string stop_reason;                 ///< the run ended early without diverging (step budget, interrupt)
+  bool cut_off = false;                    ///< outside the band past RunSettings::converge_by (horizon: where it ended)
   int iterations = 0;       ///< iterations up to t_c, the one it converged in included
   int updates = 0;          ///< updates over the whole horizon
   Eigen::VectorXd peak_torque;            ///< max |u_j| applied

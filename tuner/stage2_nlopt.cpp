@@ -19,6 +19,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kScanCutoff = 2.0;  // the scan's cut-off: twice the best worst case (+ 1 s)
 
 // CPU time of the whole process (every thread) [s].
 double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
@@ -305,7 +306,31 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   const double scan_horizon =
       std::clamp(2.5 * options.predicted_time + longest_window, std::min(15.0, options.run.max_horizon),
                  options.run.max_horizon);
-  const std::vector<Stage2Score> scanned = scoreCandidates(plant, scenarios, grid, options.run, scan_horizon, pool);
+  // The scan only ranks: what matters is the order of the candidates that come near the best.
+  // So it goes row by row (stage 1's point first, then one period with every ramp), and a run
+  // whose t_c would be later than kScanCutoff × the best converged worst case so far + 1 s ends
+  // there (converge_by: the candidates that beat the cut-off are simulated exactly as without
+  // it). Rows are whole batches, so the result does not depend on the thread count. CPU guard:
+  // the scan may take scan_cpu_share of the stage's budget; rows left over are not scanned.
+  std::vector<Stage2Score> scanned;
+  {
+    const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
+    RunSettings scan_run = options.run;
+    for (std::size_t begin = 0; begin < grid.size();) {
+      std::size_t end = begin + 1;
+      while (begin > 0 && end < grid.size() && grid[end].trigger.period == grid[begin].trigger.period) ++end;
+      double best = kInf;
+      for (const Stage2Score& score : scanned)
+        if (score.converged) best = std::min(best, score.value);
+      scan_run.converge_by = std::isfinite(best) ? kScanCutoff * best + 1.0 : kInf;
+      const std::vector<Candidate> row(grid.begin() + begin, grid.begin() + end);
+      for (const Stage2Score& score : scoreCandidates(plant, scenarios, row, scan_run, scan_horizon, pool))
+        scanned.push_back(score);
+      begin = end;
+      if (processCpuSeconds() > scan_cpu_deadline) break;
+    }
+    grid.resize(scanned.size());
+  }
   result.scanned = static_cast<long>(grid.size());
   result.start_score = scanned.front();
   std::vector<std::size_t> order(grid.size());

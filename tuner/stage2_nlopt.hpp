@@ -13,6 +13,8 @@
 // Subplex is restarted from its best point while it improves and budget remains.
 // Variables: ln K_P' (N), ln K_D (N), ln T (timer, either), S (when the ramp range is open),
 // ln thr and the minimum dwell (velocity, either).
+// A run ends as soon as it has converged for a whole settle window (t_c is then decided); in the
+// scan also once it is outside the band past a cut-off (twice the best worst case so far + 1 s).
 // The score of a candidate: the worst t_c when every scenario converges; otherwise the horizon
 // plus a term that grows with the remaining error, so that the search still sees a slope; a
 // commanded torque above the limit adds a penalty larger than any feasible score.
@@ -43,6 +45,7 @@ struct Stage2Options {
   int scan_periods = 12;               ///< periods of the scan, geometric over the T range
   int scan_ramps = 7;                  ///< ramps of the scan: the first of 0, 0.3, 0.6, 1, 1.5, 2, 3 s in range
   double scan_runs = 260.0;            ///< simulations the scan may take (candidates × scenarios)
+  double scan_cpu_share = 0.5;         ///< share of max_cpu_seconds the scan may take
   bool progress = false;
 };
 

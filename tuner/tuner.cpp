@@ -8,6 +8,7 @@
 #include "analysis/simulation_result.hpp"
 #include "analysis/static_map.hpp"
 #include "model/input_error.hpp"
+#include "tuner/linearization.hpp"
 
 namespace ejtune {
 
@@ -24,6 +25,17 @@ std::string vectorText(const Eigen::VectorXd& v) {
   s << "[";
   for (int i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
   return s.str() + "]";
+}
+
+// Stage 2's integration budget per simulated second and radian per second of the plant's fastest rate.
+constexpr double kStepsPerRadian = 2.0;
+
+// The fastest natural rate of the plant over the scenarios' starts and targets [rad/s].
+double plantFastestRate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios) {
+  double rate = 0.0;
+  for (const Scenario& s : scenarios)
+    for (const Eigen::VectorXd* q : {&s.q0, &s.qd}) rate = std::max(rate, fastestRate(linearizePlant(plant, *q)));
+  return rate;
 }
 
 // A start for stage 2 when stage 1 found nothing: the middle of the motor-loop scales.
@@ -158,7 +170,10 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   s2.bounds = bounds;
   s2.trigger = options.trigger;
   s2.run.tolerance = options.stage2_band * options.tolerance;
-  s2.run.absolute_tolerance = s2.run.relative_tolerance = 1e-8;  // the band margin covers the difference
+  // Stage 2 ranks candidates; stage 3 (1e-9) has the last word. At 1e-6 a run takes ~0.6 of the
+  // steps of 1e-8 (RKF78; iiwa7: 10400 vs 16800 over 10 s) and t_c moves by ~10 ms of 3 s, well
+  // inside what the band margin (stage2_band) covers.
+  s2.run.absolute_tolerance = s2.run.relative_tolerance = 1e-6;
   s2.run.torque_limit = options.torque_limit;
   // Long enough for three settle windows of the longest period allowed.
   s2.run.max_horizon = std::min(options.max_horizon, std::max(options.stage2_max_horizon, 6.0 * bounds.period.upper));
@@ -168,7 +183,15 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   s2.max_cpu_seconds = options.stage2_cpu_seconds;
   s2.global = options.global;
   s2.predicted_time = result.stage1->found ? result.stage1->predicted_time : 10.0;
-  s2.run.max_steps_per_second = 600.0;  // good candidates take 100-300 steps per simulated second
+  // A candidate that needs far more steps than a sensible one is stiff or running away. Sensible
+  // candidates take 0.3-1 steps per radian of the plant's fastest rate and simulated second (seed
+  // arm: 302 rad/s, 100-300 steps/s; iiwa7: 2344 rad/s, 1000-3100 steps/s), so the budget is
+  // twice that rate: steps/s are a property of the arm, not a constant.
+  s2.run.max_steps_per_second = kStepsPerRadian * plantFastestRate(plant, scenarios);
+  s2.run.stop_when_converged = true;  // stage 2 only needs t_c: a run ends once it is decided
+  say("stage 2: integration budget " + std::to_string(std::lround(s2.run.max_steps_per_second)) +
+      " steps per simulated second (plant's fastest rate " +
+      std::to_string(std::lround(s2.run.max_steps_per_second / kStepsPerRadian)) + " rad/s)");
   s2.progress = options.progress;
   result.stage2 = runStage2(plant, scenarios, start, s2, pool);
   const Candidate& best = result.stage2->best;

@@ -39,7 +39,14 @@ struct TuneOptions {
   double tolerance = 1e-3;                ///< convergence band [rad]
   Eigen::VectorXd torque_limit;           ///< per joint [Nm]; empty: none
   std::optional<double> alpha;            ///< α to use (an upper bound); else computed, certified
-  AlphaOptions alpha_options;             ///< when computed
+  /// When computed: certified to a relative gap of 1e-3. The conditions carry a relative margin
+  /// of that order (kp_margin), so a tighter bracket changes the gains by less than the margin,
+  /// while on a 7-joint arm it costs the whole 8-s budget of the branch and bound.
+  AlphaOptions alpha_options = [] {
+    AlphaOptions a;
+    a.relative_gap = 1e-3;
+    return a;
+  }();
   SearchBounds bounds;                    ///< defaults from K and B (search_space.hpp)
   bool tune_ramp = true;                  ///< the ramp is a variable (else fixed at bounds.ramp.lower)
   double kp_margin = 1e-3;                ///< strict: K_P ≥ α (1 + this) and β ≤ β_max (1 − this)
