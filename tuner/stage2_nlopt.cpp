@@ -253,6 +253,11 @@ nlohmann::json Stage2Result::toJson() const {
                       {"within_torque_limit", score.within_limit},
                       {"worst_time", score.worst_time ? nlohmann::json(*score.worst_time) : nlohmann::json()},
                       {"start_score", start_score.value},
+                      {"alternative_scores", [&] {
+                         nlohmann::json a = nlohmann::json::array();
+                         for (const Stage2Score& score : alternative_scores) a.push_back(score.value);
+                         return a;
+                       }()},
                       {"scanned", scanned},
                       {"global_used", global_used},
                       {"evaluations", evaluations},
@@ -272,12 +277,19 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   Stage2Result result;
   const Candidate start = encoding.decode(encoding.encode(start_candidate).data(), start_candidate);
 
-  // The T × S scan, all at one horizon long enough for the prediction to show.
-  std::vector<Candidate> grid{start};
+  // The T × S scan of every gain set (stage 1's, then the alternatives), all at one horizon long
+  // enough for the prediction to show. Row 0 holds each gain set at its own T and S; row r > 0
+  // one period with every ramp, for every gain set.
+  std::vector<Candidate> families{start};
+  for (const Candidate& alternative : options.alternatives)
+    families.push_back(encoding.decode(encoding.encode(alternative).data(), alternative));  // into the box
+  std::vector<std::vector<Candidate>> rows{families};
+  std::vector<std::vector<std::size_t>> row_families(1);  // which gain set each candidate of a row varies
+  for (std::size_t f = 0; f < families.size(); ++f) row_families[0].push_back(f);
   {
     std::vector<double> periods{start.trigger.period}, ramps{start.ramp};
     const Range& T = options.bounds.period;
-    // At most ~scan_runs simulations: with many scenarios the grid thins out evenly.
+    // At most ~scan_runs simulations per gain set: with many scenarios the grid thins out evenly.
     int scan_periods = options.scan_periods, scan_ramps = options.scan_ramps;
     const double runs = static_cast<double>(scan_periods) * scan_ramps * scenarios.size();
     if (runs > options.scan_runs) {
@@ -293,13 +305,18 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
       for (double s : {0.0, 0.3, 0.6, 1.0, 1.5, 2.0, 3.0})
         if (options.bounds.ramp.contains(s) && taken++ < scan_ramps) ramps.push_back(s);
     }
-    for (double period : periods)
-      for (double ramp : ramps) {
-        Candidate c = start;
-        c.trigger.period = period;
-        c.ramp = ramp;
-        if (period != start.trigger.period || ramp != start.ramp) grid.push_back(c);
-      }
+    for (double period : periods) {
+      std::vector<Candidate> row;
+      std::vector<std::size_t> of;
+      for (std::size_t f = 0; f < families.size(); ++f)
+        for (double ramp : ramps) {
+          Candidate c = families[f];
+          c.trigger.period = period;
+          c.ramp = ramp;
+          if (period != families[f].trigger.period || ramp != families[f].ramp) row.push_back(c), of.push_back(f);
+        }
+      if (!row.empty()) rows.push_back(std::move(row)), row_families.push_back(std::move(of));
+    }
   }
   const double longest_window = settleWindow(
       [&] { UpdateTrigger t = start.trigger; t.period = options.bounds.period.upper; return t; }(), true);
@@ -307,32 +324,32 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
       std::clamp(2.5 * options.predicted_time + longest_window, std::min(15.0, options.run.max_horizon),
                  options.run.max_horizon);
   // The scan only ranks: what matters is the order of the candidates that come near the best.
-  // So it goes row by row (stage 1's point first, then one period with every ramp), and a run
-  // whose t_c would be later than kScanCutoff × the best converged worst case so far + 1 s ends
-  // there (converge_by: the candidates that beat the cut-off are simulated exactly as without
-  // it). Rows are whole batches, so the result does not depend on the thread count. CPU guard:
-  // the scan may take scan_cpu_share of the stage's budget; rows left over are not scanned.
+  // So it goes row by row, and a run whose t_c would be later than kScanCutoff × the best
+  // converged worst case so far + 1 s ends there (converge_by: the candidates that beat the
+  // cut-off are simulated exactly as without it). Rows are whole batches, so the result does not
+  // depend on the thread count. CPU guard: the scan may take scan_cpu_share of the stage's
+  // budget; rows left over are not scanned.
+  std::vector<Candidate> grid;
+  std::vector<std::size_t> family_of;  // which gain set each scanned candidate varies
   std::vector<Stage2Score> scanned;
   {
     const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
     RunSettings scan_run = options.run;
-    for (std::size_t begin = 0; begin < grid.size();) {
-      std::size_t end = begin + 1;
-      while (begin > 0 && end < grid.size() && grid[end].trigger.period == grid[begin].trigger.period) ++end;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
       double best = kInf;
       for (const Stage2Score& score : scanned)
         if (score.converged) best = std::min(best, score.value);
       scan_run.converge_by = std::isfinite(best) ? kScanCutoff * best + 1.0 : kInf;
-      const std::vector<Candidate> row(grid.begin() + begin, grid.begin() + end);
-      for (const Stage2Score& score : scoreCandidates(plant, scenarios, row, scan_run, scan_horizon, pool))
+      for (const Stage2Score& score : scoreCandidates(plant, scenarios, rows[r], scan_run, scan_horizon, pool))
         scanned.push_back(score);
-      begin = end;
+      grid.insert(grid.end(), rows[r].begin(), rows[r].end());
+      family_of.insert(family_of.end(), row_families[r].begin(), row_families[r].end());
       if (processCpuSeconds() > scan_cpu_deadline) break;
     }
-    grid.resize(scanned.size());
   }
   result.scanned = static_cast<long>(grid.size());
   result.start_score = scanned.front();
+  for (std::size_t f = 1; f < families.size() && f < scanned.size(); ++f) result.alternative_scores.push_back(scanned[f]);
   std::vector<std::size_t> order(grid.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return scanned[a].value < scanned[b].value; });
@@ -359,7 +376,8 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   for (std::size_t k : order) {
     bool near = false;
     for (std::size_t j : basins)
-      near = near || (std::abs(std::log(grid[k].trigger.period / grid[j].trigger.period)) < 0.25 &&
+      near = near || (family_of[k] == family_of[j] &&
+                      std::abs(std::log(grid[k].trigger.period / grid[j].trigger.period)) < 0.25 &&
                       std::abs(grid[k].ramp - grid[j].ramp) < 0.25);
     if (!near && scanned[k].value < 10.0 * options.run.max_horizon) basins.push_back(k);
   }
@@ -373,7 +391,10 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
 
   if (options.progress)
     std::cerr << "tune: stage 2 scan of " << grid.size() << " (T, ramp) pairs at " << scan_horizon
-              << " s: stage 1's point scores " << scanned.front().value << ", best " << scanned[first].value
+              << " s: stage 1's point scores " << scanned.front().value
+              << (result.alternative_scores.empty() ? std::string()
+                                                    : ", the first alternative " + std::to_string(result.alternative_scores.front().value))
+              << ", best " << scanned[first].value
               << " (T " << grid[first].trigger.period << " s, ramp " << grid[first].ramp << " s)"
               << (misled ? "; no point converges everywhere: the surrogate misleads" : "")
               << (result.global_used ? "; driver B searches globally" : "") << "\n";

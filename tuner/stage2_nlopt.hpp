@@ -1,9 +1,9 @@
 // Stage 2 of tuning (SPEC §5): NLopt, derivative-free, on the simulated worst-case convergence
 // time over the tuning scenarios (the full simulator, scenarios in parallel on a ThreadPool).
-// First a scan in simulation over the period T and the ramp S with stage 1's gains (the
-// convergence time is multimodal in T — an update that comes while the elastic modes swing
-// one way or the other — and stage 1 knows nothing of torque peaks, which the ramp brings
-// down). Then two drivers run side by side, each with its own NLopt object and incumbent (so
+// First a scan in simulation over the period T and the ramp S with stage 1's gains and with
+// alternative gain sets (the convergence time is multimodal in T — an update that comes while
+// the elastic modes swing one way or the other — stage 1 knows nothing of torque peaks, which
+// the ramp brings down, and its surrogate, linearized at q_d, can be far off for large motions). Then two drivers run side by side, each with its own NLopt object and incumbent (so
 // each is deterministic for a given evaluation budget):
 //   A: Subplex (LN_SBPLX) from the scan's best — Subplex only compares values, which suits an
 //      objective with jumps (an update more or less, an overshoot touching the band);
@@ -42,6 +42,9 @@ struct Stage2Options {
   double max_seconds = 180.0;          ///< wall-time guard (a last resort on a starved machine)
   bool global = true;                  ///< run driver B beside A
   double predicted_time = 10.0;        ///< stage 1's prediction [s]: sets the scan's horizon
+  /// Gain sets the scan covers beside stage 1's point, each over the same T × S grid (the tuner
+  /// gives the textbook loop: a start the surrogate cannot mislead).
+  std::vector<Candidate> alternatives;
   int scan_periods = 12;               ///< periods of the scan, geometric over the T range
   int scan_ramps = 7;                  ///< ramps of the scan: the first of 0, 0.3, 0.6, 1, 1.5, 2, 3 s in range
   double scan_runs = 260.0;            ///< simulations the scan may take (candidates × scenarios)
@@ -71,6 +74,7 @@ struct Stage2Result {
   Candidate best;
   Stage2Score score;
   Stage2Score start_score;             ///< stage 1's point as simulated
+  std::vector<Stage2Score> alternative_scores;  ///< Stage2Options::alternatives as given, simulated
   long scanned = 0;                    ///< candidates of the T × S scan
   bool global_used = false;            ///< driver B ran the global method
   std::vector<Stage2Driver> drivers;

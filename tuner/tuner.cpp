@@ -29,6 +29,7 @@ std::string vectorText(const Eigen::VectorXd& v) {
 
 // Stage 2's integration budget per simulated second and radian per second of the plant's fastest rate.
 constexpr double kStepsPerRadian = 2.0;
+constexpr double kMinStepsPerSecond = 600.0;
 
 // The fastest natural rate of the plant over the scenarios' starts and targets [rad/s].
 double plantFastestRate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios) {
@@ -46,6 +47,17 @@ Candidate fallbackCandidate(const Arm& arm, const SearchBounds& b) {
              .cwiseMax(b.kd_lower).cwiseMin(b.kd_upper);
   c.trigger.period = std::clamp(1.5, b.period.lower, b.period.upper);
   c.ramp = b.ramp.lower;
+  return c;
+}
+
+// The textbook loop: the motor PD as stiff as the joint (K_P' = K), the rotor critically damped
+// on it (K_D = 2√(K_P' B)), iterations of 1 s with a 0.5-s ramp. Stage 2 scans it beside stage
+// 1's point: the surrogate is linearized at q_d and can be far off for large motions, this start
+// cannot be misled (iiwa7: 1.0-1.4 s where stage 1's point took 2-5 s).
+Candidate textbookCandidate(const Arm& arm, const SearchBounds& b) {
+  Candidate c = fallbackCandidate(arm, b);
+  c.trigger.period = std::clamp(1.0, b.period.lower, b.period.upper);
+  c.ramp = std::clamp(0.5, b.ramp.lower, b.ramp.upper);
   return c;
 }
 
@@ -186,12 +198,16 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   // A candidate that needs far more steps than a sensible one is stiff or running away. Sensible
   // candidates take 0.3-1 steps per radian of the plant's fastest rate and simulated second (seed
   // arm: 302 rad/s, 100-300 steps/s; iiwa7: 2344 rad/s, 1000-3100 steps/s), so the budget is
-  // twice that rate: steps/s are a property of the arm, not a constant.
-  s2.run.max_steps_per_second = kStepsPerRadian * plantFastestRate(plant, scenarios);
+  // twice that rate: steps/s are a property of the arm, not a constant. Never below the 600
+  // steps/s the seed arm was calibrated with: on a softer arm the motor loop (K_P' up to 4K, the
+  // damping K_D/B) sets the pace, not the plant (seed arm at K = 2100, 4500, 1500: 113 rad/s).
+  s2.run.max_steps_per_second = std::max(kMinStepsPerSecond, kStepsPerRadian * plantFastestRate(plant, scenarios));
   s2.run.stop_when_converged = true;  // stage 2 only needs t_c: a run ends once it is decided
   say("stage 2: integration budget " + std::to_string(std::lround(s2.run.max_steps_per_second)) +
       " steps per simulated second (plant's fastest rate " +
-      std::to_string(std::lround(s2.run.max_steps_per_second / kStepsPerRadian)) + " rad/s)");
+      std::to_string(std::lround(plantFastestRate(plant, scenarios))) + " rad/s)");
+  s2.alternatives.push_back(textbookCandidate(arm, bounds));
+  s2.alternatives.back().trigger.kind = options.trigger;
   s2.progress = options.progress;
   result.stage2 = runStage2(plant, scenarios, start, s2, pool);
   const Candidate& best = result.stage2->best;
