@@ -28,7 +28,23 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+# Every shared library costs each process its loading and page faults (issue 2: `simulate` is
+# timed as a whole process). Where Debian ships a static archive of a C library, or of yaml-cpp,
+# link that: GMP and MPFR (through CGAL, used only by `region`) and yaml-cpp.
+find_library(GMP_STATIC NAMES libgmp.a)
+find_library(MPFR_STATIC NAMES libmpfr.a)
+if(GMP_STATIC AND MPFR_STATIC)
+  set(GMP_LIBRARY_RELEASE ${GMP_STATIC} CACHE FILEPATH "GMP, static (CMakeLists.txt)" FORCE)
+  set(GMP_LIBRARY_DEBUG ${GMP_STATIC} CACHE FILEPATH "GMP, static (CMakeLists.txt)" FORCE)
+  set(MPFR_LIBRARIES ${MPFR_STATIC} CACHE FILEPATH "MPFR, static (CMakeLists.txt)" FORCE)
+endif()
 find_package(CGAL REQUIRED)
+find_library(YAML_CPP_STATIC NAMES libyaml-cpp.a)
+if(YAML_CPP_STATIC)
+  set(EJTUNE_YAML ${YAML_CPP_STATIC})
+else()
+  set(EJTUNE_YAML yaml-cpp)
+endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # GCC 12 -Wrestrict: false positives in std::string
 
@@ -55,13 +71,30 @@ function(ejtune_link name)
 endfunction()
 
 ejtune_layer(ejtune_model model)
-ejtune_link(ejtune_model Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
+ejtune_link(ejtune_model Eigen3::Eigen ${EJTUNE_YAML} nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+
+# Plug-ins (model/plugin.hpp): libraries that only some commands need, loaded when first used
+# rather than linked into every ejtune process. urdfdom reads `kind: urdf` arms; Ipopt (with
+# MUMPS, LAPACK, libgfortran) is stage 1 of `tune` — linked, it cost each process ~4 ms.
+function(ejtune_plugin target source)
+  add_library(${target} MODULE ${CMAKE_SOURCE_DIR}/${source})
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE ${ARGN})
+  set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endfunction()
+ejtune_plugin(ejtune_urdfdom model/urdfdom/urdf_plugin.cpp PkgConfig::URDFDOM)
+ejtune_plugin(ejtune_ipopt tuner/ipopt/ipopt_plugin.cpp PkgConfig::IPOPT)
+target_compile_definitions(ejtune_model PRIVATE EJTUNE_URDF_PLUGIN_BUILD_PATH="$<TARGET_FILE:ejtune_urdfdom>")
+add_dependencies(ejtune_model ejtune_urdfdom)
 
 ejtune_layer(ejtune_analysis analysis)
 ejtune_link(ejtune_analysis ejtune_model Boost::boost NLopt::nlopt Threads::Threads)
 
 ejtune_layer(ejtune_tuner tuner)
-ejtune_link(ejtune_tuner ejtune_analysis PkgConfig::IPOPT)
+ejtune_link(ejtune_tuner ejtune_analysis)
+target_compile_definitions(ejtune_tuner PRIVATE
+  EJTUNE_IPOPT_PLUGIN_BUILD_PATH="$<TARGET_FILE:ejtune_ipopt>")
+add_dependencies(ejtune_tuner ejtune_ipopt)
 
 ejtune_layer(ejtune_reports reports)
 ejtune_link(ejtune_reports ejtune_tuner CGAL::CGAL)
@@ -70,6 +103,14 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
 add_executable(ejtune ${cli_sources})
 target_link_libraries(ejtune PRIVATE ejtune_reports CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(ejtune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The C++ runtime linked in: loading and relocating libstdc++.so cost each ejtune process 1.5-5 ms
+# of a ~10-ms `simulate` (bench/compare_scipy.sh, A/B in the same hyperfine batches). The
+# plug-ins keep their own shared runtime; nothing but plain data, virtual calls and no exceptions
+# crosses that boundary (model/plugin.hpp).
+option(EJTUNE_STATIC_CXX_RUNTIME "Link libstdc++ and libgcc into ejtune statically" ON)
+if(EJTUNE_STATIC_CXX_RUNTIME)
+  target_link_options(ejtune PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 if(EJTUNE_BUILD_TESTS)
   enable_testing()
