@@ -216,18 +216,31 @@ GainSet loopGains(const Candidate& c) {
 
 std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
                                          const std::vector<Candidate>& candidates, const RunSettings& run,
-                                         double horizon, ThreadPool& pool) {
+                                         double horizon, ThreadPool& pool, double cpu_deadline) {
   RunSettings settings = run;
   settings.adaptive = false;
   settings.min_horizon = settings.max_horizon = horizon;
   const std::size_t m = scenarios.size();
   std::vector<ScenarioOutcome> outcomes(candidates.size() * m);
+  std::vector<char> skipped(outcomes.size(), 0);
   pool.parallelFor(outcomes.size(), [&](std::size_t k) {
+    if (processCpuSeconds() > cpu_deadline) {
+      skipped[k] = 1;
+      return;
+    }
     outcomes[k] = runScenario(plant, loopGains(candidates[k / m]), scenarios[k % m], settings);
   });
   std::vector<Stage2Score> scores;
-  for (std::size_t c = 0; c < candidates.size(); ++c)
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (std::any_of(skipped.begin() + c * m, skipped.begin() + (c + 1) * m, [](char s) { return s != 0; })) {
+      Stage2Score incomplete;
+      incomplete.value = kInf;
+      incomplete.complete = false;
+      scores.push_back(incomplete);
+      continue;
+    }
     scores.push_back(scoreOutcomes({outcomes.begin() + c * m, outcomes.begin() + (c + 1) * m}, candidates[c], run));
+  }
   return scores;
 }
 
@@ -328,23 +341,30 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   // converged worst case so far + 1 s ends there (converge_by: the candidates that beat the
   // cut-off are simulated exactly as without it). Rows are whole batches, so the result does not
   // depend on the thread count. CPU guard: the scan may take scan_cpu_share of the stage's
-  // budget; rows left over are not scanned.
+  // budget; past it no run starts, and the candidates not finished are dropped (a row of long,
+  // torque-limited runs could otherwise eat the drivers' share too).
   std::vector<Candidate> grid;
   std::vector<std::size_t> family_of;  // which gain set each scanned candidate varies
   std::vector<Stage2Score> scanned;
   {
     const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
     RunSettings scan_run = options.run;
-    for (std::size_t r = 0; r < rows.size(); ++r) {
+    bool complete = true;
+    for (std::size_t r = 0; r < rows.size() && complete; ++r) {
       double best = kInf;
       for (const Stage2Score& score : scanned)
-        if (score.converged) best = std::min(best, score.value);
+        if (score.converged && score.within_limit) best = std::min(best, score.value);
       scan_run.converge_by = std::isfinite(best) ? kScanCutoff * best + 1.0 : kInf;
-      for (const Stage2Score& score : scoreCandidates(plant, scenarios, rows[r], scan_run, scan_horizon, pool))
-        scanned.push_back(score);
-      grid.insert(grid.end(), rows[r].begin(), rows[r].end());
-      family_of.insert(family_of.end(), row_families[r].begin(), row_families[r].end());
-      if (processCpuSeconds() > scan_cpu_deadline) break;
+      // Row 0 (the starts) always runs whole; a later row stops at the deadline, the candidates
+      // it did not finish are dropped.
+      const std::vector<Stage2Score> scores =
+          scoreCandidates(plant, scenarios, rows[r], scan_run, scan_horizon, pool, r == 0 ? kInf : scan_cpu_deadline);
+      for (std::size_t k = 0; k < scores.size() && (complete = scores[k].complete); ++k) {
+        scanned.push_back(scores[k]);
+        grid.push_back(rows[r][k]);
+        family_of.push_back(row_families[r][k]);
+      }
+      complete = complete && processCpuSeconds() <= scan_cpu_deadline;
     }
   }
   result.scanned = static_cast<long>(grid.size());

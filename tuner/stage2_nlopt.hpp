@@ -20,6 +20,7 @@
 // commanded torque above the limit adds a penalty larger than any feasible score.
 #pragma once
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -57,6 +58,7 @@ struct Stage2Score {
   double value = 0.0;
   bool converged = false;              ///< every tuning scenario converged
   bool within_limit = true;            ///< every commanded peak within the torque limit
+  bool complete = true;                ///< every scenario was run (scoreCandidates' CPU deadline)
   std::optional<double> worst_time;    ///< when converged
   double horizon = 0.0;
 };
@@ -84,10 +86,12 @@ struct Stage2Result {
 };
 
 /// Scores candidates on the scenarios at a fixed horizon, every (candidate, scenario) run one
-/// pool task.
+/// pool task. A run not started by `cpu_deadline` (process CPU seconds) is skipped and its
+/// candidate's score is incomplete.
 std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
                                          const std::vector<Candidate>& candidates, const RunSettings& run,
-                                         double horizon, ThreadPool& pool);
+                                         double horizon, ThreadPool& pool,
+                                         double cpu_deadline = std::numeric_limits<double>::infinity());
 
 /// Scores one candidate on the scenarios (fixed horizon, or adaptive up to run.max_horizon).
 Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
