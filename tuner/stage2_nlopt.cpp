@@ -19,6 +19,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kScanCutoff = 2.0;  // the scan's cut-off: twice the best worst case (+ 1 s)
 
 // CPU time of the whole process (every thread) [s].
 double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
@@ -215,18 +216,31 @@ GainSet loopGains(const Candidate& c) {
 
 std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
                                          const std::vector<Candidate>& candidates, const RunSettings& run,
-                                         double horizon, ThreadPool& pool) {
+                                         double horizon, ThreadPool& pool, double cpu_deadline) {
   RunSettings settings = run;
   settings.adaptive = false;
   settings.min_horizon = settings.max_horizon = horizon;
   const std::size_t m = scenarios.size();
   std::vector<ScenarioOutcome> outcomes(candidates.size() * m);
+  std::vector<char> skipped(outcomes.size(), 0);
   pool.parallelFor(outcomes.size(), [&](std::size_t k) {
+    if (processCpuSeconds() > cpu_deadline) {
+      skipped[k] = 1;
+      return;
+    }
     outcomes[k] = runScenario(plant, loopGains(candidates[k / m]), scenarios[k % m], settings);
   });
   std::vector<Stage2Score> scores;
-  for (std::size_t c = 0; c < candidates.size(); ++c)
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (std::any_of(skipped.begin() + c * m, skipped.begin() + (c + 1) * m, [](char s) { return s != 0; })) {
+      Stage2Score incomplete;
+      incomplete.value = kInf;
+      incomplete.complete = false;
+      scores.push_back(incomplete);
+      continue;
+    }
     scores.push_back(scoreOutcomes({outcomes.begin() + c * m, outcomes.begin() + (c + 1) * m}, candidates[c], run));
+  }
   return scores;
 }
 
@@ -252,6 +266,11 @@ nlohmann::json Stage2Result::toJson() const {
                       {"within_torque_limit", score.within_limit},
                       {"worst_time", score.worst_time ? nlohmann::json(*score.worst_time) : nlohmann::json()},
                       {"start_score", start_score.value},
+                      {"alternative_scores", [&] {
+                         nlohmann::json a = nlohmann::json::array();
+                         for (const Stage2Score& score : alternative_scores) a.push_back(score.value);
+                         return a;
+                       }()},
                       {"scanned", scanned},
                       {"global_used", global_used},
                       {"evaluations", evaluations},
@@ -271,12 +290,19 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   Stage2Result result;
   const Candidate start = encoding.decode(encoding.encode(start_candidate).data(), start_candidate);
 
-  // The T × S scan, all at one horizon long enough for the prediction to show.
-  std::vector<Candidate> grid{start};
+  // The T × S scan of every gain set (stage 1's, then the alternatives), all at one horizon long
+  // enough for the prediction to show. Row 0 holds each gain set at its own T and S; row r > 0
+  // one period with every ramp, for every gain set.
+  std::vector<Candidate> families{start};
+  for (const Candidate& alternative : options.alternatives)
+    families.push_back(encoding.decode(encoding.encode(alternative).data(), alternative));  // into the box
+  std::vector<std::vector<Candidate>> rows{families};
+  std::vector<std::vector<std::size_t>> row_families(1);  // which gain set each candidate of a row varies
+  for (std::size_t f = 0; f < families.size(); ++f) row_families[0].push_back(f);
   {
     std::vector<double> periods{start.trigger.period}, ramps{start.ramp};
     const Range& T = options.bounds.period;
-    // At most ~scan_runs simulations: with many scenarios the grid thins out evenly.
+    // At most ~scan_runs simulations per gain set: with many scenarios the grid thins out evenly.
     int scan_periods = options.scan_periods, scan_ramps = options.scan_ramps;
     const double runs = static_cast<double>(scan_periods) * scan_ramps * scenarios.size();
     if (runs > options.scan_runs) {
@@ -292,22 +318,58 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
       for (double s : {0.0, 0.3, 0.6, 1.0, 1.5, 2.0, 3.0})
         if (options.bounds.ramp.contains(s) && taken++ < scan_ramps) ramps.push_back(s);
     }
-    for (double period : periods)
-      for (double ramp : ramps) {
-        Candidate c = start;
-        c.trigger.period = period;
-        c.ramp = ramp;
-        if (period != start.trigger.period || ramp != start.ramp) grid.push_back(c);
-      }
+    for (double period : periods) {
+      std::vector<Candidate> row;
+      std::vector<std::size_t> of;
+      for (std::size_t f = 0; f < families.size(); ++f)
+        for (double ramp : ramps) {
+          Candidate c = families[f];
+          c.trigger.period = period;
+          c.ramp = ramp;
+          if (period != families[f].trigger.period || ramp != families[f].ramp) row.push_back(c), of.push_back(f);
+        }
+      if (!row.empty()) rows.push_back(std::move(row)), row_families.push_back(std::move(of));
+    }
   }
   const double longest_window = settleWindow(
       [&] { UpdateTrigger t = start.trigger; t.period = options.bounds.period.upper; return t; }(), true);
   const double scan_horizon =
       std::clamp(2.5 * options.predicted_time + longest_window, std::min(15.0, options.run.max_horizon),
                  options.run.max_horizon);
-  const std::vector<Stage2Score> scanned = scoreCandidates(plant, scenarios, grid, options.run, scan_horizon, pool);
+  // The scan only ranks: what matters is the order of the candidates that come near the best.
+  // So it goes row by row, and a run whose t_c would be later than kScanCutoff × the best
+  // converged worst case so far + 1 s ends there (converge_by: the candidates that beat the
+  // cut-off are simulated exactly as without it). Rows are whole batches, so the result does not
+  // depend on the thread count. CPU guard: the scan may take scan_cpu_share of the stage's
+  // budget; past it no run starts, and the candidates not finished are dropped (a row of long,
+  // torque-limited runs could otherwise eat the drivers' share too).
+  std::vector<Candidate> grid;
+  std::vector<std::size_t> family_of;  // which gain set each scanned candidate varies
+  std::vector<Stage2Score> scanned;
+  {
+    const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
+    RunSettings scan_run = options.run;
+    bool complete = true;
+    for (std::size_t r = 0; r < rows.size() && complete; ++r) {
+      double best = kInf;
+      for (const Stage2Score& score : scanned)
+        if (score.converged && score.within_limit) best = std::min(best, score.value);
+      scan_run.converge_by = std::isfinite(best) ? kScanCutoff * best + 1.0 : kInf;
+      // Row 0 (the starts) always runs whole; a later row stops at the deadline, the candidates
+      // it did not finish are dropped.
+      const std::vector<Stage2Score> scores =
+          scoreCandidates(plant, scenarios, rows[r], scan_run, scan_horizon, pool, r == 0 ? kInf : scan_cpu_deadline);
+      for (std::size_t k = 0; k < scores.size() && (complete = scores[k].complete); ++k) {
+        scanned.push_back(scores[k]);
+        grid.push_back(rows[r][k]);
+        family_of.push_back(row_families[r][k]);
+      }
+      complete = complete && processCpuSeconds() <= scan_cpu_deadline;
+    }
+  }
   result.scanned = static_cast<long>(grid.size());
   result.start_score = scanned.front();
+  for (std::size_t f = 1; f < families.size() && f < scanned.size(); ++f) result.alternative_scores.push_back(scanned[f]);
   std::vector<std::size_t> order(grid.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return scanned[a].value < scanned[b].value; });
@@ -334,7 +396,8 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   for (std::size_t k : order) {
     bool near = false;
     for (std::size_t j : basins)
-      near = near || (std::abs(std::log(grid[k].trigger.period / grid[j].trigger.period)) < 0.25 &&
+      near = near || (family_of[k] == family_of[j] &&
+                      std::abs(std::log(grid[k].trigger.period / grid[j].trigger.period)) < 0.25 &&
                       std::abs(grid[k].ramp - grid[j].ramp) < 0.25);
     if (!near && scanned[k].value < 10.0 * options.run.max_horizon) basins.push_back(k);
   }
@@ -348,7 +411,10 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
 
   if (options.progress)
     std::cerr << "tune: stage 2 scan of " << grid.size() << " (T, ramp) pairs at " << scan_horizon
-              << " s: stage 1's point scores " << scanned.front().value << ", best " << scanned[first].value
+              << " s: stage 1's point scores " << scanned.front().value
+              << (result.alternative_scores.empty() ? std::string()
+                                                    : ", the first alternative " + std::to_string(result.alternative_scores.front().value))
+              << ", best " << scanned[first].value
               << " (T " << grid[first].trigger.period << " s, ramp " << grid[first].ramp << " s)"
               << (misled ? "; no point converges everywhere: the surrogate misleads" : "")
               << (result.global_used ? "; driver B searches globally" : "") << "\n";

@@ -1,9 +1,9 @@
 // Stage 2 of tuning (SPEC §5): NLopt, derivative-free, on the simulated worst-case convergence
 // time over the tuning scenarios (the full simulator, scenarios in parallel on a ThreadPool).
-// First a scan in simulation over the period T and the ramp S with stage 1's gains (the
-// convergence time is multimodal in T — an update that comes while the elastic modes swing
-// one way or the other — and stage 1 knows nothing of torque peaks, which the ramp brings
-// down). Then two drivers run side by side, each with its own NLopt object and incumbent (so
+// First a scan in simulation over the period T and the ramp S with stage 1's gains and with
+// alternative gain sets (the convergence time is multimodal in T — an update that comes while
+// the elastic modes swing one way or the other — stage 1 knows nothing of torque peaks, which
+// the ramp brings down, and its surrogate, linearized at q_d, can be far off for large motions). Then two drivers run side by side, each with its own NLopt object and incumbent (so
 // each is deterministic for a given evaluation budget):
 //   A: Subplex (LN_SBPLX) from the scan's best — Subplex only compares values, which suits an
 //      objective with jumps (an update more or less, an overshoot touching the band);
@@ -13,11 +13,14 @@
 // Subplex is restarted from its best point while it improves and budget remains.
 // Variables: ln K_P' (N), ln K_D (N), ln T (timer, either), S (when the ramp range is open),
 // ln thr and the minimum dwell (velocity, either).
+// A run ends as soon as it has converged for a whole settle window (t_c is then decided); in the
+// scan also once it is outside the band past a cut-off (twice the best worst case so far + 1 s).
 // The score of a candidate: the worst t_c when every scenario converges; otherwise the horizon
 // plus a term that grows with the remaining error, so that the search still sees a slope; a
 // commanded torque above the limit adds a penalty larger than any feasible score.
 #pragma once
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -40,9 +43,13 @@ struct Stage2Options {
   double max_seconds = 180.0;          ///< wall-time guard (a last resort on a starved machine)
   bool global = true;                  ///< run driver B beside A
   double predicted_time = 10.0;        ///< stage 1's prediction [s]: sets the scan's horizon
+  /// Gain sets the scan covers beside stage 1's point, each over the same T × S grid (the tuner
+  /// gives the textbook loop: a start the surrogate cannot mislead).
+  std::vector<Candidate> alternatives;
   int scan_periods = 12;               ///< periods of the scan, geometric over the T range
   int scan_ramps = 7;                  ///< ramps of the scan: the first of 0, 0.3, 0.6, 1, 1.5, 2, 3 s in range
   double scan_runs = 260.0;            ///< simulations the scan may take (candidates × scenarios)
+  double scan_cpu_share = 0.5;         ///< share of max_cpu_seconds the scan may take
   bool progress = false;
 };
 
@@ -51,6 +58,7 @@ struct Stage2Score {
   double value = 0.0;
   bool converged = false;              ///< every tuning scenario converged
   bool within_limit = true;            ///< every commanded peak within the torque limit
+  bool complete = true;                ///< every scenario was run (scoreCandidates' CPU deadline)
   std::optional<double> worst_time;    ///< when converged
   double horizon = 0.0;
 };
@@ -68,6 +76,7 @@ struct Stage2Result {
   Candidate best;
   Stage2Score score;
   Stage2Score start_score;             ///< stage 1's point as simulated
+  std::vector<Stage2Score> alternative_scores;  ///< Stage2Options::alternatives as given, simulated
   long scanned = 0;                    ///< candidates of the T × S scan
   bool global_used = false;            ///< driver B ran the global method
   std::vector<Stage2Driver> drivers;
@@ -77,10 +86,12 @@ struct Stage2Result {
 };
 
 /// Scores candidates on the scenarios at a fixed horizon, every (candidate, scenario) run one
-/// pool task.
+/// pool task. A run not started by `cpu_deadline` (process CPU seconds) is skipped and its
+/// candidate's score is incomplete.
 std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
                                          const std::vector<Candidate>& candidates, const RunSettings& run,
-                                         double horizon, ThreadPool& pool);
+                                         double horizon, ThreadPool& pool,
+                                         double cpu_deadline = std::numeric_limits<double>::infinity());
 
 /// Scores one candidate on the scenarios (fixed horizon, or adaptive up to run.max_horizon).
 Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
