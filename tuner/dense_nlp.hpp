@@ -11,7 +11,7 @@
 
 namespace ejtune {
 
-/// Raised when a bound or a constraint has none: Ipopt treats |value| ≥ 1e19 as infinite.
+/// The bound to give where there is none: Ipopt treats |value| ≥ 1e19 as infinite.
 inline constexpr double kNlpInfinity = 2e19;
 
 /// Ipopt calls these from inside the plug-in: an implementation must not throw (model/plugin.hpp);

@@ -112,6 +112,7 @@ class Stage1Nlp final : public DenseNlp {
 
   /// The best feasible point Ipopt evaluated (empty if none).
   const std::vector<double>& bestPoint() const { return best_point_; }
+  double bestValue() const { return best_value_; }  ///< the objective there
 
   bool gradient(const double* x, double* grad) override try {
     // Forward differences: half the cost of central ones, and error O(h) ≈ 1e-6 relative is far
@@ -300,12 +301,10 @@ Stage1Result runStage1(const Surrogate& surrogate, const Stage1Options& options)
     std::vector<double> x = outcome.x;
     bool feasible = !x.empty() && nlp.feasible(x);
     double value = feasible ? nlp.objective(x.data()) : std::numeric_limits<double>::infinity();
-    const std::vector<double> tried = nlp.bestPoint();
+    const std::vector<double>& tried = nlp.bestPoint();
     bool from_trials = false;
-    if (!tried.empty()) {
-      const double tried_value = nlp.objective(tried.data());
-      if (tried_value < value) x = tried, value = tried_value, feasible = true, from_trials = true;
-    }
+    if (!tried.empty() && nlp.bestValue() < value)
+      x = tried, value = nlp.bestValue(), feasible = true, from_trials = true;
     if (options.progress)
       std::cerr << "tune: stage 1 run " << result.runs << ": " << outcome.status << ", predicted "
                 << std::exp(value) << " s"
