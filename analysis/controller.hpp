@@ -36,6 +36,10 @@ class Controller {
   /// The learned feed-forward u_i and motor reference θ_{d,i} (empty for non-learning ones).
   virtual Eigen::VectorXd feedForward() const { return {}; }
   virtual Eigen::VectorXd motorReference() const { return {}; }
+
+  /// How much longer than its nominal length the current iteration must last [s] (a
+  /// speed-limited ramp stretched beyond S); the trigger waits that much more.
+  virtual double iterationStretch() const { return 0.0; }
 };
 
 }  // namespace ejtune

@@ -46,7 +46,7 @@ GainSet readGainSet(const std::string& path, int n) {
   }
   if (!root.IsMap()) throw InputError(path, 1, "", "a gains file must be a YAML mapping");
   const std::set<std::string> allowed = {"kp", "kd", "beta", "gamma", "trigger", "period",
-                                         "threshold", "min_dwell", "ramp", "arm", "stiffness", "mode"};
+                                         "threshold", "min_dwell", "ramp", "ramp_speed", "arm", "stiffness", "mode"};
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     if (!allowed.count(key))
@@ -74,6 +74,13 @@ GainSet readGainSet(const std::string& path, int n) {
   optional("threshold", set.trigger.threshold);
   optional("min_dwell", set.trigger.min_dwell);
   optional("ramp", set.ramp);
+  if (root["ramp_speed"] && !root["ramp_speed"].IsNull()) {
+    set.ramp_speed = readVector(root["ramp_speed"], path, "ramp_speed", n);
+    for (int i = 0; i < n; ++i)
+      if (!(set.ramp_speed[i] > 0.0) || !std::isfinite(set.ramp_speed[i]))
+        throw InputError(path, root["ramp_speed"].Mark().line + 1, "ramp_speed[" + std::to_string(i) + "]",
+                         "must be positive and finite");
+  }
   return set;
 }
 
@@ -97,6 +104,10 @@ void writeGainSet(const std::string& path, const GainSet& set) {
   out << YAML::Key << "threshold" << YAML::Value << set.trigger.threshold;
   out << YAML::Key << "min_dwell" << YAML::Value << set.trigger.min_dwell;
   out << YAML::Key << "ramp" << YAML::Value << set.ramp;
+  if (set.ramp_speed.size()) {
+    out << YAML::Key << "ramp_speed" << YAML::Value;
+    vec(set.ramp_speed);
+  }
   out << YAML::EndMap;
   std::ofstream file(path);
   if (!file) throw InputError(path, 0, "--out", "cannot write the gains file");

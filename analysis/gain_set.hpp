@@ -15,9 +15,16 @@ struct GainSet {
   std::optional<double> gamma;  ///< γ, the design number of conditions (a), (d)
   UpdateTrigger trigger;
   double ramp = 0.0;            ///< reference ramp S [s], 0 = a step
+  Eigen::VectorXd ramp_speed;   ///< V_j [rad/s]: each ramp stretched to keep its peak speed ≤ V_j (empty: none)
+
+  /// The controller this set describes, on its way to q_desired.
+  IterativeController controller(const Eigen::VectorXd& q_desired) const {
+    return IterativeController(gains, q_desired, ramp, ramp_speed);
+  }
 };
 
-/// Reads a gains file (keys: kp, kd, beta, gamma, trigger, period, threshold, min_dwell, ramp).
+/// Reads a gains file (keys: kp, kd, beta, gamma, trigger, period, threshold, min_dwell, ramp,
+/// ramp_speed).
 /// Vectors must have n entries (a single number is broadcast). Throws InputError.
 GainSet readGainSet(const std::string& path, int n);
 

@@ -43,8 +43,44 @@ nlohmann::json SimulationResult::toJson() const {
   j["peak_demanded_torque"] = toJsonArray(peak_demanded_torque);
   j["torque_limited"] = torque_limited;
   j["peak_deflection"] = toJsonArray(peak_deflection);
+  j["peak_speed"] = toJsonArray(peak_speed);
+  j["peak_spring_torque"] = toJsonArray(peak_spring_torque);
+  j["saturated_time"] = toJsonArray(saturated_time);
+  j["limits"] = limitsJson(limits);
+  j["within_limits"] = withinLimits();
+  j["limit_exceeded"] = limit_exceeded.empty() ? nlohmann::json()
+                                               : nlohmann::json{{"limit", limit_exceeded}, {"time", *limit_exceeded_time}};
   j["steps"] = steps;
   return j;
+}
+
+nlohmann::json limitsJson(const ActuatorLimits& limits) {
+  auto vector = [](const Eigen::VectorXd& v) { return v.size() ? toJsonArray(v) : nlohmann::json(); };
+  return {{"torque", vector(limits.torque)}, {"speed", vector(limits.speed)},
+          {"spring_torque", vector(limits.spring_torque)}};
+}
+
+std::string SimulationResult::peaksReport() const {
+  std::ostringstream s;
+  s.precision(5);
+  auto limit = [](const Eigen::VectorXd& l, int i) -> std::string {
+    if (!l.size()) return "";
+    std::ostringstream o;
+    o.precision(5);
+    o << " (limit " << l[i] << ")";
+    return o.str();
+  };
+  s << "  per joint: peak demanded / applied torque [Nm], link speed [rad/s], spring torque K·δ [Nm], time saturated [s]\n";
+  for (int i = 0; i < peak_torque.size(); ++i)
+    s << "    joint " << i + 1 << ": " << peak_demanded_torque[i] << " / " << peak_torque[i] << limit(limits.torque, i)
+      << ", " << peak_speed[i] << limit(limits.speed, i) << ", " << peak_spring_torque[i]
+      << limit(limits.spring_torque, i) << ", " << saturated_time[i] << "\n";
+  s << "  limits: " << (limits.any() ? (withinLimits() ? std::string("every peak within its limit")
+                                                        : limit_exceeded + " exceeded at t = " +
+                                                              std::to_string(*limit_exceeded_time) + " s")
+                                     : std::string("none"))
+    << "\n";
+  return s.str();
 }
 
 std::string SimulationResult::briefReport() const {
@@ -64,6 +100,7 @@ std::string SimulationResult::briefReport() const {
   s << ", " << updates.size() << " updates, final error " << final_error << " rad, peak torque [";
   for (int i = 0; i < peak_torque.size(); ++i) s << (i ? ", " : "") << peak_torque[i];
   s << "] Nm";
+  if (!withinLimits()) s << "; " << limit_exceeded << " exceeded";
   return s.str();
 }
 
@@ -73,6 +110,7 @@ std::string SimulationResult::fullReport() const {
   for (size_t i = 0; i < updates.size(); ++i)
     s << "  update " << i + 1 << " at t = " << updates[i].time << " s: error " << updates[i].error
       << " rad\n";
+  s << peaksReport();
   s << "  integrator: " << steps << " steps, " << rejected_steps << " rejected\n";
   return s.str();
 }

@@ -8,6 +8,8 @@
 
 #include <Eigen/Dense>
 
+#include "model/actuator_limits.hpp"
+
 namespace ejtune {
 
 /// One end of iteration: the state just before the update and what was learned there.
@@ -46,6 +48,14 @@ struct SimulationResult {
   Eigen::VectorXd peak_demanded_torque;     ///< max |u_j| before any torque limit
   bool torque_limited = false;              ///< the limit clipped u at some point
   Eigen::VectorXd peak_deflection;          ///< max |θ_j − q_j|
+  Eigen::VectorXd peak_speed;               ///< max |q̇_j| (link)
+  Eigen::VectorXd peak_spring_torque;       ///< max |K_j (θ_j − q_j)|
+  Eigen::VectorXd saturated_time;           ///< time with |u_j| demanded above the torque limit [s]
+  ActuatorLimits limits;                    ///< the limits the run measured its peaks against
+  std::string limit_exceeded;               ///< the first limit a peak went above ("" when none)
+  std::optional<double> limit_exceeded_time;
+  /// Every peak within its limit (true where there is no limit).
+  bool withinLimits() const { return limit_exceeded.empty(); }
   long steps = 0, rejected_steps = 0;
   TimeSeries series;                        ///< filled when asked for
 
@@ -53,7 +63,12 @@ struct SimulationResult {
   nlohmann::json toJson() const;
   std::string briefReport() const;
   std::string fullReport() const;
+  /// One line per joint: the peaks beside their limits, and the time saturated.
+  std::string peaksReport() const;
 };
+
+/// {"torque": [..]|null, "speed": .., "spring_torque": ..}.
+nlohmann::json limitsJson(const ActuatorLimits& limits);
 
 /// Serialises an Eigen vector as a JSON array.
 nlohmann::json toJsonArray(const Eigen::VectorXd& v);

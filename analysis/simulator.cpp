@@ -23,10 +23,16 @@ class Observer {
  public:
   Observer(const ElasticJointPlant& plant, const Eigen::VectorXd& q_desired,
            const SimulationOptions& options, SimulationResult& result)
-      : n_(plant.dof()), q_desired_(q_desired), options_(options), result_(result) {
+      : n_(plant.dof()), stiffness_(plant.stiffness()), q_desired_(q_desired), options_(options), result_(result) {
     result_.peak_torque = Eigen::VectorXd::Zero(n_);
     result_.peak_demanded_torque = Eigen::VectorXd::Zero(n_);
     result_.peak_deflection = Eigen::VectorXd::Zero(n_);
+    result_.peak_speed = Eigen::VectorXd::Zero(n_);
+    result_.peak_spring_torque = Eigen::VectorXd::Zero(n_);
+    result_.saturated_time = Eigen::VectorXd::Zero(n_);
+    result_.limits = {options.torque_limit.size() == n_ ? options.torque_limit : Eigen::VectorXd(),
+                      options.speed_limit.size() == n_ ? options.speed_limit : Eigen::VectorXd(),
+                      options.spring_torque_limit.size() == n_ ? options.spring_torque_limit : Eigen::VectorXd()};
     result_.series.dof = n_;
   }
 
@@ -36,15 +42,34 @@ class Observer {
       if (!std::isfinite(x[i])) return fail(t, "non-finite state");
     }
     for (int i = 2 * n_; i < 4 * n_; ++i)
-      if (std::abs(x[i]) > options_.speed_limit) return fail(t, "speed beyond the runaway limit");
+      if (std::abs(x[i]) > options_.runaway_speed) return fail(t, "speed beyond the runaway limit");
     double err_inf = 0.0;
     for (int i = 0; i < n_; ++i) {
       err_inf = std::max(err_inf, std::abs(x[i] - q_desired_[i]));
       result_.peak_demanded_torque[i] = std::max(result_.peak_demanded_torque[i], std::abs(demanded[i]));
       result_.peak_torque[i] = std::max(result_.peak_torque[i], std::abs(applied[i]));
       result_.peak_deflection[i] = std::max(result_.peak_deflection[i], std::abs(x[n_ + i] - x[i]));
+      result_.peak_speed[i] = std::max(result_.peak_speed[i], std::abs(x[2 * n_ + i]));
+      result_.peak_spring_torque[i] =
+          std::max(result_.peak_spring_torque[i], std::abs(stiffness_[i] * (x[n_ + i] - x[i])));
       if (!std::isfinite(demanded[i])) return fail(t, "non-finite torque");
+      // Saturated over the step that ends here when it is saturated at its end (the integrator's
+      // steps resolve the time to a step length).
+      const ActuatorLimits& limits = result_.limits;
+      if (limits.torque.size() && std::abs(demanded[i]) > limits.torque[i] && t > last_time_)
+        result_.saturated_time[i] += t - last_time_;
+      if (result_.limit_exceeded.empty()) {
+        const char* which = exceeded(limits.torque, std::abs(demanded[i]), i)            ? "torque"
+                            : exceeded(limits.speed, std::abs(x[2 * n_ + i]), i)         ? "speed"
+                            : exceeded(limits.spring_torque, result_.peak_spring_torque[i], i) ? "spring torque"
+                                                                                               : nullptr;
+        if (which) {
+          result_.limit_exceeded = std::string(which) + " limit of joint " + std::to_string(i + 1);
+          result_.limit_exceeded_time = t;
+        }
+      }
     }
+    last_time_ = t;
     if (err_inf > options_.tolerance)
       settled_since_ = NAN;
     else if (std::isnan(settled_since_))
@@ -67,7 +92,14 @@ class Observer {
   double settledSince() const { return settled_since_; }
 
  private:
+  // A relative margin of 1e-9 keeps a peak that sits on its limit (a saturated motor) inside it.
+  static bool exceeded(const Eigen::VectorXd& limit, double value, int i) {
+    return limit.size() && value > limit[i] * (1.0 + 1e-9);
+  }
+
   int n_;
+  Eigen::VectorXd stiffness_;
+  double last_time_ = 0.0;
   const Eigen::VectorXd& q_desired_;
   const SimulationOptions& options_;
   SimulationResult& result_;
@@ -116,7 +148,10 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
   const UpdateTrigger& trigger = options.trigger;
   const double inf = std::numeric_limits<double>::infinity();
   double iteration_start = 0.0;
-  double next_timer = (learns && trigger.hasTimer()) ? trigger.period : inf;
+  // A speed-limited ramp (SPEC §2) that lasts longer than its nominal S stretches its iteration
+  // by as much, so the update never comes in the middle of the move.
+  double stretch = controller.iterationStretch();
+  double next_timer = (learns && trigger.hasTimer()) ? trigger.period + stretch : inf;
   double dt = 1e-4;
   const double time_eps = 1e-12 * std::max(1.0, options.duration);
   bool settled_early = false;  // stop_when_converged ended the run
@@ -163,11 +198,20 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
       settled_early = true;
       break;
     }
+    const bool out_of_limits = options.stop_on_limit && !result.limit_exceeded.empty();
+    if (out_of_limits && !learns) {
+      result.stop_reason = "limit exceeded";
+      break;
+    }
     if (!learns || t >= options.duration - time_eps) continue;
     double motor_speed = 0.0;
     for (int i = 3 * n; i < 4 * n; ++i) motor_speed += x[i] * x[i];
     const bool timer_fired = t >= next_timer - time_eps;
-    if (timer_fired || trigger.velocityFires(t - iteration_start, std::sqrt(motor_speed))) {
+    if (timer_fired || trigger.velocityFires(t - iteration_start - stretch, std::sqrt(motor_speed))) {
+      if (out_of_limits) {  // the iteration that broke a limit has ended: the search has its excess
+        result.stop_reason = "limit exceeded";
+        break;
+      }
       UpdateRecord record;
       record.time = t;
       record.q = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
@@ -178,7 +222,8 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
       record.theta_d = controller.motorReference();
       result.updates.push_back(std::move(record));
       iteration_start = t;
-      next_timer = trigger.hasTimer() ? t + trigger.period : inf;
+      stretch = controller.iterationStretch();
+      next_timer = trigger.hasTimer() ? t + trigger.period + stretch : inf;
       control(t, x.data());  // the control jumps here: count its peak, show it in the series
       if (!observer.observe(t, x, demanded.data(), applied.data())) break;
     }

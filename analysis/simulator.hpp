@@ -22,8 +22,15 @@ struct SimulationOptions {
   double relative_tolerance = 1e-9;  ///< integrator
   double max_step = 0.05;       ///< largest integration step [s]
   Eigen::VectorXd torque_limit; ///< |u_j| ≤ L_j when not empty (the motor saturates)
+  /// Reported, not enforced (SPEC §2 "Actuator limits"): the run measures its peaks against them.
+  Eigen::VectorXd speed_limit;          ///< |q̇_j| ≤ V_j [rad/s] when not empty
+  Eigen::VectorXd spring_torque_limit;  ///< |K_j δ_j| ≤ S_j [Nm] when not empty
+  /// For searches: once a peak is above its limit (demanded torque, link speed, spring torque),
+  /// the candidate is out; the run goes on to the end of that iteration, so that the excess of
+  /// the move that broke the limit is measured, then ends with stop_reason "limit exceeded".
+  bool stop_on_limit = false;
   bool record_series = false;   ///< keep the time series (for CSV and figures)
-  double speed_limit = 1e4;     ///< |q̇|, |θ̇| beyond this [rad/s] is a runaway: diverged
+  double runaway_speed = 1e4;   ///< |q̇|, |θ̇| beyond this [rad/s] is a runaway: diverged
   long max_steps = 20'000'000;  ///< integration budget; exhausting it ends the run as diverged
   /// End the run as soon as it is converged in the sense of SPEC §2 for a horizon ending now
   /// (‖q − q_d‖∞ ≤ tolerance for a whole settle window): what a run of exactly that horizon would

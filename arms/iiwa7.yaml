@@ -14,3 +14,5 @@ joints:
   stiffness: [15000, 15000, 10000, 10000, 7500, 5000, 5000]   # K, Nm/rad
   rotor_inertia: [2.0, 2.0, 1.5, 1.5, 1.0, 0.5, 0.5]          # B, kg m^2 (link side)
   # limits: the URDF's joint limits are the α domain (SPEC §1)
+  # torque_limit, speed_limit: from the URDF's <limit effort velocity>, the published KUKA values
+  # (see its notice); no spring_torque_limit is published for the gears, so none is set here.

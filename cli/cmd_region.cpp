@@ -21,7 +21,8 @@ namespace {
 struct RegionFlags {
   ArmFlags arm;
   GainFlags gains;
-  std::string q0, qd, duration, tol, torque_limit, model = "reduced";
+  std::string q0, qd, duration, tol, model = "reduced";
+  LimitFlags limits;
   std::string x, y, alpha;
   int resolution = 40, coarse = 9, threads = 0;
   std::vector<std::string> points;
@@ -50,6 +51,9 @@ nlohmann::json settingsJson(const RegionBase& base, const RegionOptions& o, doub
           {"duration", base.simulation.duration},
           {"tol", base.simulation.tolerance},
           {"torque_limit", toJsonArray(base.simulation.torque_limit)},
+          {"speed_limit", toJsonArray(base.simulation.speed_limit)},
+          {"spring_torque_limit", toJsonArray(base.simulation.spring_torque_limit)},
+          {"ramp_speed", toJsonArray(s.ramp_speed)},
           {"model", base.model == DriveModel::reduced ? "reduced" : "complete"},
           {"x", {{"name", o.x.key()}, {"lo", o.x.lo}, {"hi", o.x.hi}}},
           {"y", {{"name", o.y.key()}, {"lo", o.y.lo}, {"hi", o.y.hi}}},
@@ -71,7 +75,10 @@ std::string commandLine(const RegionFlags& f) {
   add("--gains", f.gains.gains_file), add("--trigger", f.gains.trigger), add("--period", f.gains.period);
   add("--threshold", f.gains.threshold), add("--min-dwell", f.gains.min_dwell), add("--ramp", f.gains.ramp);
   add("--q0", f.q0), add("--qd", f.qd), add("--duration", f.duration), add("--tol", f.tol);
-  add("--torque-limit", f.torque_limit);
+  add("--ramp-speed", f.gains.ramp_speed);
+  add("--torque-limit", f.limits.torque), add("--speed-limit", f.limits.speed);
+  add("--spring-torque-limit", f.limits.spring_torque);
+  if (f.limits.none) s += " --no-limits";
   if (f.model != "reduced") add("--model", f.model);
   add("--alpha", f.alpha);
   s += " --resolution=" + std::to_string(f.resolution) + " --coarse=" + std::to_string(f.coarse);
@@ -103,7 +110,7 @@ int run(const RegionFlags& f) {
   base.q_desired = parseVectorFlag(f.qd, n, "--qd");
   base.simulation.duration = positiveScalarFlag(f.duration, "--duration", base.simulation.duration);
   base.simulation.tolerance = positiveScalarFlag(f.tol, "--tol", base.simulation.tolerance);
-  if (!f.torque_limit.empty()) base.simulation.torque_limit = parseTorqueLimit(f.torque_limit, n);
+  applyLimits(resolveLimits(f.limits, base.arm), base.simulation);
   base.model = parseDriveModel(f.model);
   const ElasticJointPlant check_model(base.arm, base.model);  // the complete model needs a planar arm
 
@@ -232,7 +239,7 @@ const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--qd", flags->qd, "desired link position q_d [rad]")->required();
   sub->add_option("--duration", flags->duration, "simulation horizon [s] (default 12)");
   sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
-  sub->add_option("--torque-limit", flags->torque_limit, "largest |u_j| the motors give [Nm]");
+  addLimitFlags(sub, flags->limits, "largest |u_j| the motors give (they saturate there)");
   sub->add_option("--model", flags->model, "reduced|complete (default reduced)");
   sub->add_option("--alpha", flags->alpha, "α for the conditions (an upper bound); default: computed");
   sub->add_option("--resolution", flags->resolution, "resolve boundaries as finely as an R×R grid (default 40)");

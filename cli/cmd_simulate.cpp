@@ -25,7 +25,7 @@ struct SimulateFlags {
 std::unique_ptr<Controller> makeController(const std::string& kind, const GainSet& set,
                                            const Eigen::VectorXd& qd, const Eigen::VectorXd& ki,
                                            const ElasticJointPlant& plant) {
-  if (kind == "iterative") return std::make_unique<IterativeController>(set.gains, qd, set.ramp);
+  if (kind == "iterative") return std::make_unique<IterativeController>(set.controller(qd));
   if (kind == "pd") return std::make_unique<PdController>(set.gains, qd);
   if (kind == "pd-gravity") return std::make_unique<PdGravityController>(set.gains, qd, plant);
   if (kind == "pid") return std::make_unique<PidController>(set.gains, ki, qd);
@@ -49,7 +49,7 @@ int run(const SimulateFlags& f) {
   // component that is zero (the resting velocities), a negative one accepts garbage.
   if (!(options.relative_tolerance > 0)) throw InputError("--rtol", 0, "--rtol", "must be positive");
   if (!(options.absolute_tolerance > 0)) throw InputError("--atol", 0, "--atol", "must be positive");
-  if (!f.run.torque_limit.empty()) options.torque_limit = parseTorqueLimit(f.run.torque_limit, n);
+  applyLimits(resolveLimits(f.run.limits, arm), options);
   const Eigen::VectorXd ki = f.run.ki.empty() ? Eigen::VectorXd(0.5 * set.gains.kp / set.gains.beta)
                                               : parseVectorFlag(f.run.ki, n, "--ki");
   if ((ki.array() < 0).any()) throw InputError("--ki", 0, "--ki", "K_I must be non-negative");

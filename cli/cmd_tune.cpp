@@ -16,7 +16,8 @@ struct TuneFlags {
   OutputFlags output;
   std::string mode = "strict", trigger = "timer", surrogate = "dwell", model = "reduced";
   ScenarioFlags scenario;
-  std::string tol, torque_limit, alpha;
+  std::string tol, alpha;
+  LimitFlags limits;
   std::string kp_range, kd_range, period_range, ramp_range, threshold_range, min_dwell_range;
   int holdout = 4;
   long evaluations = 900;
@@ -27,7 +28,6 @@ struct TuneFlags {
 
 int run(const TuneFlags& f) {
   const Arm arm = loadArm(f.arm);
-  const int n = arm.dof();
   TuneOptions options;
   if (f.mode == "strict") options.mode = TuneMode::strict;
   else if (f.mode == "relaxed") options.mode = TuneMode::relaxed;
@@ -38,7 +38,7 @@ int run(const TuneFlags& f) {
   else throw InputError("--surrogate", 0, "--surrogate", "must be dwell or settle, not '" + f.surrogate + "'");
   options.model = parseDriveModel(f.model);
   options.tolerance = positiveScalarFlag(f.tol, "--tol", options.tolerance);
-  if (!f.torque_limit.empty()) options.torque_limit = parseTorqueLimit(f.torque_limit, n);
+  options.limits = resolveLimits(f.limits, arm);
   if (!f.alpha.empty()) options.alpha = parseAlphaFlag(f.alpha);
   if (!f.kp_range.empty()) options.bounds.kp_over_beta = parseRange(f.kp_range, "--kp-range");
   if (!f.kd_range.empty()) options.bounds.kd = parseRange(f.kd_range, "--kd-range");
@@ -83,7 +83,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   addScenarioFlags(sub, flags->scenario, "seed of --random; held-out scenarios use seed + 1 (default 1)",
                    "a start (with --qd), always part of the tuning set", "a target (with --q0)");
   sub->add_option("--holdout", flags->holdout, "random held-out scenarios for verification (default 4)");
-  sub->add_option("--torque-limit", flags->torque_limit, "largest commanded |u_j| on every scenario, L1,..,LN [Nm]");
+  addLimitFlags(sub, flags->limits, "largest commanded |u_j| on every tuning scenario");
   sub->add_option("--trigger", flags->trigger, "trigger to tune: timer|velocity|either (default timer)");
   sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
   sub->add_option("--model", flags->model, "reduced|complete (default reduced)");

@@ -15,7 +15,8 @@ struct VerifyFlags {
   GainFlags gains;
   OutputFlags output;
   ScenarioFlags scenario;
-  std::string tol, torque_limit, model = "reduced", max_horizon;
+  std::string tol, model = "reduced", max_horizon;
+  LimitFlags limits;
   unsigned threads = 0;
   bool progress = false;
 };
@@ -29,7 +30,7 @@ int run(const VerifyFlags& f) {
   VerificationOptions options;
   options.progress = f.progress;
   options.run.tolerance = positiveScalarFlag(f.tol, "--tol", options.run.tolerance);
-  if (!f.torque_limit.empty()) options.run.torque_limit = parseTorqueLimit(f.torque_limit, n);
+  options.run.limits = resolveLimits(f.limits, arm);
   options.run.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.run.max_horizon);
   const ElasticJointPlant plant(arm, parseDriveModel(f.model));
   const std::string out = prepareOutDir(f.output);
@@ -54,7 +55,7 @@ const Registrar registrar({50, [](CLI::App& app) -> std::function<int()> {
   addScenarioFlags(sub, flags->scenario, "seed of --random (default 1)", "a start (with --qd), added to the set",
                    "a target (with --q0), added to the set");
   sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
-  sub->add_option("--torque-limit", flags->torque_limit, "largest |u_j| the motors give, L1,..,LN [Nm]");
+  addLimitFlags(sub, flags->limits, "largest |u_j| the motors give (they saturate there)");
   sub->add_option("--model", flags->model, "reduced|complete (default reduced)");
   sub->add_option("--max-horizon", flags->max_horizon, "longest simulated horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");

@@ -75,10 +75,34 @@ double positiveScalarFlag(const std::string& text, const std::string& flag, doub
   return value;
 }
 
-Eigen::VectorXd parseTorqueLimit(const std::string& text, int n) {
-  const Eigen::VectorXd limit = parseVectorFlag(text, n, "--torque-limit");
-  if ((limit.array() <= 0).any()) throw InputError("--torque-limit", 0, "--torque-limit", "limits must be positive");
+Eigen::VectorXd parseLimitFlag(const std::string& text, int n, const std::string& flag) {
+  const Eigen::VectorXd limit = parseVectorFlag(text, n, flag);
+  for (int i = 0; i < n; ++i)
+    if (!(limit[i] > 0) || std::isnan(limit[i])) throw InputError(flag, 0, flag, "every entry must be positive");
   return limit;
+}
+
+void addLimitFlags(CLI::App* sub, LimitFlags& flags, const std::string& torque_help) {
+  sub->add_option("--torque-limit", flags.torque, torque_help + ", L1,..,LN [Nm] (default: the arm's)");
+  sub->add_option("--speed-limit", flags.speed, "largest link speed |q̇_j|, V1,..,VN [rad/s] (default: the arm's)");
+  sub->add_option("--spring-torque-limit", flags.spring_torque,
+                  "largest spring torque |K_j δ_j| the gears take, S1,..,SN [Nm] (default: the arm's)");
+  sub->add_flag("--no-limits", flags.none, "ignore every actuator limit (the arm's and the flags')");
+}
+
+ActuatorLimits resolveLimits(const LimitFlags& flags, const Arm& arm) {
+  const int n = arm.dof();
+  ActuatorLimits limits = arm.actuator_limits;
+  if (!flags.torque.empty()) limits.torque = parseLimitFlag(flags.torque, n, "--torque-limit");
+  if (!flags.speed.empty()) limits.speed = parseLimitFlag(flags.speed, n, "--speed-limit");
+  if (!flags.spring_torque.empty()) limits.spring_torque = parseLimitFlag(flags.spring_torque, n, "--spring-torque-limit");
+  return flags.none ? ActuatorLimits{} : limits;
+}
+
+void applyLimits(const ActuatorLimits& limits, SimulationOptions& options) {
+  options.torque_limit = limits.torque;
+  options.speed_limit = limits.speed;
+  options.spring_torque_limit = limits.spring_torque;
 }
 
 double parseAlphaFlag(const std::string& text) {
@@ -106,6 +130,8 @@ void addGainFlags(CLI::App* sub, GainFlags& flags, bool with_trigger) {
   sub->add_option("--threshold", flags.threshold, "velocity threshold on ‖θ̇‖ [rad/s] (default 1e-3)");
   sub->add_option("--min-dwell", flags.min_dwell, "shortest iteration for velocity/either [s] (default 0.5)");
   sub->add_option("--ramp", flags.ramp, "reference ramp time S [s] (default 0: a step)");
+  sub->add_option("--ramp-speed", flags.ramp_speed,
+                  "stretch each ramp so its peak motor speed stays within V1,..,VN [rad/s] (default: none)");
 }
 
 GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
@@ -132,6 +158,7 @@ GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
   if (!flags.threshold.empty()) set.trigger.threshold = parseScalarFlag(flags.threshold, "--threshold");
   if (!flags.min_dwell.empty()) set.trigger.min_dwell = parseScalarFlag(flags.min_dwell, "--min-dwell");
   if (!flags.ramp.empty()) set.ramp = parseScalarFlag(flags.ramp, "--ramp");
+  if (!flags.ramp_speed.empty()) set.ramp_speed = parseLimitFlag(flags.ramp_speed, n, "--ramp-speed");
   if (!(set.trigger.period > 0)) throw InputError("--period", 0, "--period", "must be positive");
   if (!(set.trigger.threshold > 0)) throw InputError("--threshold", 0, "--threshold", "must be positive");
   if (!(set.trigger.min_dwell >= 0)) throw InputError("--min-dwell", 0, "--min-dwell", "must be non-negative");
@@ -147,7 +174,7 @@ void addRunFlags(CLI::App* sub, RunFlags& flags) {
   sub->add_option("--qd", flags.qd, "desired link position q_d [rad]")->required();
   sub->add_option("--duration", flags.duration, "horizon [s] (default 12)");
   sub->add_option("--tol", flags.tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
-  sub->add_option("--torque-limit", flags.torque_limit, "largest |u_j| the motors give, L1,..,LN [Nm]");
+  addLimitFlags(sub, flags.limits, "largest |u_j| the motors give (they saturate there)");
   sub->add_option("--controller", flags.controller, "iterative|pd|pd-gravity|pid (default iterative)");
   sub->add_option("--model", flags.model, "reduced|complete (default reduced)");
   sub->add_option("--ki", flags.ki, "PID integral gain K_I (default 0.5·K_P/β) [Nm/(rad s)]");

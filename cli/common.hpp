@@ -43,8 +43,21 @@ Eigen::VectorXd parseVectorFlag(const std::string& text, int n, const std::strin
 double parseScalarFlag(const std::string& text, const std::string& flag);
 /// A scalar flag that must be positive (tolerances, horizons, budgets); `fallback` when not given.
 double positiveScalarFlag(const std::string& text, const std::string& flag, double fallback);
-/// --torque-limit L1,..,LN [Nm]: every limit positive.
-Eigen::VectorXd parseTorqueLimit(const std::string& text, int n);
+/// A per-joint limit flag (--torque-limit, --speed-limit, --spring-torque-limit, --ramp-speed):
+/// every entry positive.
+Eigen::VectorXd parseLimitFlag(const std::string& text, int n, const std::string& flag);
+
+/// Actuator limits (SPEC §2, §9): the arm's (arm file, URDF <limit>), each overridden by its flag;
+/// --no-limits drops every one of them.
+struct LimitFlags {
+  std::string torque, speed, spring_torque;
+  bool none = false;
+};
+/// `torque_help` says what the torque limit does in that subcommand.
+void addLimitFlags(CLI::App* sub, LimitFlags& flags, const std::string& torque_help);
+ActuatorLimits resolveLimits(const LimitFlags& flags, const Arm& arm);
+/// The simulator's options for those limits: the torque saturates, speed and spring torque are measured.
+void applyLimits(const ActuatorLimits& limits, SimulationOptions& options);
 /// --alpha: the user's α, taken as an upper bound on ‖∂g/∂q‖₂; positive and finite.
 double parseAlphaFlag(const std::string& text);
 /// --trigger: timer|velocity|either.
@@ -53,7 +66,7 @@ UpdateTrigger::Kind parseTriggerKind(const std::string& text);
 /// Gains and trigger flags (simulate, check, verify, region).
 struct GainFlags {
   std::string kp, kd, beta, gamma, gains_file;
-  std::string trigger, period, threshold, min_dwell, ramp;
+  std::string trigger, period, threshold, min_dwell, ramp, ramp_speed;
 };
 void addGainFlags(CLI::App* sub, GainFlags& flags, bool with_trigger);
 /// Gains file first, then flags on top. `require` demands kp, kd and beta from one of them.
@@ -61,7 +74,8 @@ GainSet resolveGainSet(const GainFlags& flags, int n, bool require = true);
 
 /// Scenario and integration flags of simulate.
 struct RunFlags {
-  std::string q0, qd, duration, tol, torque_limit, ki;
+  std::string q0, qd, duration, tol, ki;
+  LimitFlags limits;
   std::string controller = "iterative";
   std::string model = "reduced";
 };

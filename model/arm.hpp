@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "model/actuator_limits.hpp"
 #include "model/planar_arm.hpp"
 #include "model/rigid_body_model.hpp"
 
@@ -40,6 +41,7 @@ struct Arm {
   std::vector<PlanarLink> links;  ///< planar arms only
   JointDrives drives;
   std::optional<JointLimits> limits;  ///< the α domain when given
+  ActuatorLimits actuator_limits;     ///< what the drives can give (arm file or URDF <limit>)
   std::shared_ptr<const RigidBodyModel> rigid;
 
   int dof() const { return rigid ? rigid->dof() : 0; }

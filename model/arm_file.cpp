@@ -134,7 +134,8 @@ void readJoints(const Reader& r, const YAML::Node& joints, int n, Arm& arm) {
   r.requireMap(joints, "joints");
   r.rejectUnknownKeys(joints, "joints.",
                       {"stiffness", "rotor_inertia", "damping", "link_friction", "motor_friction",
-                       "limits", "reduction", "rotor_mass"});
+                       "limits", "reduction", "rotor_mass", "torque_limit", "speed_limit",
+                       "spring_torque_limit"});
   using Sign = Reader::Sign;
   JointDrives d = defaultDrives(n);
   if (!joints["stiffness"]) r.fail(joints, "joints.stiffness", "is required");
@@ -151,6 +152,12 @@ void readJoints(const Reader& r, const YAML::Node& joints, int n, Arm& arm) {
   if (joints["rotor_mass"])
     d.rotor_mass = r.vector(joints["rotor_mass"], "joints.rotor_mass", n, Sign::nonnegative);
   arm.drives = d;
+  // Actuator limits (SPEC §2, §9): for a URDF arm these override the URDF's <limit effort velocity>.
+  ActuatorLimits& limits = arm.actuator_limits;
+  if (joints["torque_limit"]) limits.torque = r.vector(joints["torque_limit"], "joints.torque_limit", n, Sign::positive);
+  if (joints["speed_limit"]) limits.speed = r.vector(joints["speed_limit"], "joints.speed_limit", n, Sign::positive);
+  if (joints["spring_torque_limit"])
+    limits.spring_torque = r.vector(joints["spring_torque_limit"], "joints.spring_torque_limit", n, Sign::positive);
 
   if (const YAML::Node limits = joints["limits"]) {
     if (!limits.IsSequence() || static_cast<int>(limits.size()) != n)
@@ -222,6 +229,12 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       chain = loadUrdfChain(arm.urdf_file, arm.gravity, std::vector<double>(m.data(), m.data() + n), path);
     }
     arm.rigid = chain.model;
+    // The URDF's <limit effort velocity> where the arm file gives none; a joint without one is
+    // unlimited (+inf), a chain without any has no such limit.
+    if (!arm.actuator_limits.torque.size() && chain.effort.array().isFinite().any())
+      arm.actuator_limits.torque = chain.effort;
+    if (!arm.actuator_limits.speed.size() && chain.velocity.array().isFinite().any())
+      arm.actuator_limits.speed = chain.velocity;
     // The URDF's limits are the α domain; a continuous joint among limited ones spans a full
     // turn, [−π, π] (the torus in that coordinate).
     if (!arm.limits && chain.lower.array().isFinite().any()) {

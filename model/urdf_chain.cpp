@@ -79,6 +79,7 @@ class ChainBuilder {
     std::vector<SpatialJointDescription> joints;
     std::vector<double> lower, upper;
     std::vector<bool> limited;
+    std::vector<double> effort, velocity;
 
     // Each pass collects one rigid group (a moving link and everything fixed to it) and finds
     // the single moving joint that leaves it.
@@ -145,6 +146,10 @@ class ChainBuilder {
       lower.push_back(lo);
       upper.push_back(hi);
       limited.push_back(has_limit);
+      // urdfdom reads a missing effort or velocity as 0: no usable limit, like a continuous joint's.
+      const double inf = std::numeric_limits<double>::infinity();
+      effort.push_back(next->has_limit && next->effort > 0.0 ? next->effort : inf);
+      velocity.push_back(next->has_limit && next->velocity > 0.0 ? next->velocity : inf);
       body = static_cast<int>(joints.size()) - 1;
       group_root = model.link(next->child);
     }
@@ -163,6 +168,8 @@ class ChainBuilder {
     const int n = static_cast<int>(joints.size());
     info.lower = Eigen::Map<const Eigen::VectorXd>(lower.data(), n);
     info.upper = Eigen::Map<const Eigen::VectorXd>(upper.data(), n);
+    info.effort = Eigen::Map<const Eigen::VectorXd>(effort.data(), n);
+    info.velocity = Eigen::Map<const Eigen::VectorXd>(velocity.data(), n);
     info.has_limits = true;
     for (int i = 0; i < n; ++i) {
       info.joint_names.push_back(joints[i].name);

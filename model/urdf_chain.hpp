@@ -15,6 +15,9 @@ struct UrdfChainInfo {
   std::vector<std::string> joint_names;          ///< revolute joints in chain order
   Eigen::VectorXd lower, upper;                  ///< the URDF's limits (±inf where none)
   bool has_limits = false;                       ///< every joint carries a limit
+  /// <limit effort velocity> per joint: the torque [Nm] and link speed [rad/s] limits; +inf where
+  /// a joint gives none (a continuous joint without <limit>, or a value ≤ 0).
+  Eigen::VectorXd effort, velocity;
 };
 
 /// Loads a URDF file as a serial chain. `gravity` is g0 [m/s²]. `rotor_mass` (may be empty)

@@ -31,6 +31,7 @@ struct UrdfJoint {
   bool mimic = false;
   bool has_limit = false;  ///< a <limit> element
   double lower = 0.0, upper = 0.0;
+  double effort = 0.0, velocity = 0.0;  ///< <limit effort velocity>; 0 where not given
 };
 
 struct UrdfLink {
@@ -59,7 +60,7 @@ struct UrdfDocument {
 /// cannot be loaded.
 UrdfDocument parseUrdf(const std::string& text);
 
-inline constexpr int kUrdfPluginVersion = 1;
+inline constexpr int kUrdfPluginVersion = 2;  // 2: joint effort and velocity
 using UrdfPluginParse = void (*)(const std::string&, UrdfDocument&);
 
 }  // namespace ejtune

@@ -264,7 +264,7 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
       SimulationOptions options = base.simulation;
       options.trigger = p.setting.set.trigger;
       options.record_series = true;
-      IterativeController it(p.setting.set.gains, base.q_desired, p.setting.set.ramp);
+      IterativeController it = p.setting.set.controller(base.q_desired);
       p.iterative = simulate(plant, it, plant.restingState(base.q_initial), base.q_desired, options);
       PdController pd(p.setting.set.gains, base.q_desired);
       p.pd = simulate(plant, pd, plant.restingState(base.q_initial), base.q_desired, options);

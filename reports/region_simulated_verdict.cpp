@@ -40,7 +40,7 @@ std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const R
   const auto start = std::chrono::steady_clock::now();
   const Arm arm = base.arm.withStiffness(setting.stiffness);
   const ElasticJointPlant plant(arm, base.model);
-  IterativeController controller(setting.set.gains, base.q_desired, setting.set.ramp);
+  IterativeController controller = setting.set.controller(base.q_desired);
   SimulationOptions options = base.simulation;
   options.trigger = setting.set.trigger;
   options.record_series = true;  // for the tail error

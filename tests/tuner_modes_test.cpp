@@ -68,7 +68,7 @@ TEST(StrictTuning, InfeasibleStiffnessSaysWhy) {
 TEST(StrictTuning, UnreachableTorqueLimitIsNoSolution) {
   TuneOptions o = quickOptions(TuneMode::strict);
   o.alpha = 339.44;
-  o.torque_limit = Eigen::Vector3d::Constant(5.0);  // below the gravity torque at q_d
+  o.limits.torque = Eigen::Vector3d::Constant(5.0);  // below the gravity torque at q_d
   o.max_horizon = 30.0;
   const TuneResult r = tune(seedArm({2100, 4500, 1500}), {seedScenario()}, {}, o);
   EXPECT_FALSE(r.feasible);

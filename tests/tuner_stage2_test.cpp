@@ -65,7 +65,7 @@ TEST(Stage2Score, RunsPastTheCpuDeadlineLeaveTheCandidateIncomplete) {
   ThreadPool pool(2);
   for (const bool limited : {false, true}) {
     RunSettings run;
-    if (limited) run.torque_limit = Eigen::Vector3d::Constant(1000.0);
+    if (limited) run.limits.torque = Eigen::Vector3d::Constant(1000.0);
     const auto scores = scoreCandidates(s.plant, s.scenarios, {s.high, s.high}, run, 10.0, pool, -1.0);
     ASSERT_EQ(scores.size(), 2u);
     for (const Stage2Score& score : scores) {

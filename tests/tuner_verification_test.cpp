@@ -71,12 +71,12 @@ TEST(ScenarioRun, TorqueLimitSaturatesAndIsReported) {
   const Medium m;
   RunSettings settings;
   settings.max_horizon = 12.0;
-  settings.torque_limit = Eigen::Vector3d(1000, 1000, 1000);  // the step demands ~1571 Nm on joint 1
+  settings.limits.torque = Eigen::Vector3d(1000, 1000, 1000);  // the step demands ~1571 Nm on joint 1
   const ScenarioOutcome o = runScenario(m.plant, m.seed_gains, seedScenario(), settings);
   EXPECT_FALSE(o.within_torque_limit);
   EXPECT_GT(o.peak_demanded_torque[0], 1000.0);
   EXPECT_LE(o.peak_torque[0], 1000.0 * (1 + 1e-12));
-  settings.torque_limit = Eigen::Vector3d(2000, 2000, 2000);
+  settings.limits.torque = Eigen::Vector3d(2000, 2000, 2000);
   EXPECT_TRUE(runScenario(m.plant, m.seed_gains, seedScenario(), settings).within_torque_limit);
 }
 

@@ -14,7 +14,10 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
   SimulationOptions options;
   options.tolerance = settings.tolerance;
   options.trigger = set.trigger;
-  options.torque_limit = settings.torque_limit;
+  options.torque_limit = settings.limits.torque;
+  options.speed_limit = settings.limits.speed;
+  options.spring_torque_limit = settings.limits.spring_torque;
+  options.stop_on_limit = settings.stop_on_limit;
   options.absolute_tolerance = settings.absolute_tolerance;
   options.relative_tolerance = settings.relative_tolerance;
   options.cancel = settings.cancel;
@@ -33,7 +36,7 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
     // as diverged ("integration budget exhausted") instead of paying for it.
     if (settings.max_steps_per_second > 0.0)
       options.max_steps = static_cast<long>(settings.max_steps_per_second * horizon) + 1000;
-    IterativeController controller(set.gains, scenario.qd, set.ramp);
+    IterativeController controller = set.controller(scenario.qd);
     const SimulationResult r = simulate(plant, controller, x0, scenario.qd, options);
     steps += r.steps;
     outcome.converged = r.converged;
@@ -51,6 +54,10 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
     outcome.peak_torque = r.peak_torque;
     outcome.peak_demanded_torque = r.peak_demanded_torque;
     outcome.peak_deflection = r.peak_deflection;
+    outcome.peak_speed = r.peak_speed;
+    outcome.peak_spring_torque = r.peak_spring_torque;
+    outcome.saturated_time = r.saturated_time;
+    outcome.limit_exceeded = r.limit_exceeded;
     outcome.final_error = r.final_error;
     outcome.last_update_error = r.updates.empty() ? 0.0 : r.updates.back().error;
     outcome.cut_off = r.cut_off;
@@ -66,9 +73,17 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
     horizon = std::min(settings.max_horizon, next);
   }
   outcome.steps = steps;
-  if (settings.torque_limit.size() == outcome.peak_demanded_torque.size())
-    outcome.within_torque_limit =
-        (outcome.peak_demanded_torque.array() <= settings.torque_limit.array() * (1.0 + 1e-9)).all();
+  // The simulator's margin: a peak that sits on its limit is within it.
+  const ActuatorLimits& limits = settings.limits;
+  const double torque = limitExcess(outcome.peak_demanded_torque, limits.torque);
+  const double speed = limitExcess(outcome.peak_speed, limits.speed);
+  const double spring = limitExcess(outcome.peak_spring_torque, limits.spring_torque);
+  outcome.within_torque_limit = !(torque > 1e-9);
+  outcome.within_speed_limit = !(speed > 1e-9);
+  outcome.within_spring_torque_limit = !(spring > 1e-9);
+  outcome.limit_excess = std::max({torque, speed, spring});
+  if (limits.speed.size() == scenario.qd.size())
+    outcome.min_time = ((scenario.qd - scenario.q0).cwiseAbs().array() / limits.speed.array()).maxCoeff();
   return outcome;
 }
 
@@ -86,6 +101,16 @@ nlohmann::json ScenarioOutcome::toJson() const {
                       {"peak_torque", toJsonArray(peak_torque)},
                       {"peak_demanded_torque", toJsonArray(peak_demanded_torque)},
                       {"within_torque_limit", within_torque_limit},
+                      {"peak_speed", toJsonArray(peak_speed)},
+                      {"within_speed_limit", within_speed_limit},
+                      {"peak_spring_torque", toJsonArray(peak_spring_torque)},
+                      {"within_spring_torque_limit", within_spring_torque_limit},
+                      {"saturated_time", toJsonArray(saturated_time)},
+                      {"within_limits", withinLimits()},
+                      {"min_time", optional(min_time)},
+                      {"time_ratio", min_time && convergence_time && *min_time > 0
+                                         ? nlohmann::json(*convergence_time / *min_time)
+                                         : nlohmann::json()},
                       {"peak_deflection", toJsonArray(peak_deflection)},
                       {"final_error", final_error},
                       {"horizon", horizon},
@@ -120,6 +145,8 @@ std::string ScenarioOutcome::briefReport() const {
   else
     s << "not converged within " << horizon << " s (final error " << final_error << " rad)";
   s << "; peak torque " << vec(peak_demanded_torque, 4) << " Nm" << (within_torque_limit ? "" : " ABOVE THE LIMIT")
+    << ", link speed " << vec(peak_speed, 3) << " rad/s" << (within_speed_limit ? "" : " ABOVE THE LIMIT")
+    << ", spring torque " << vec(peak_spring_torque, 4) << " Nm" << (within_spring_torque_limit ? "" : " ABOVE THE LIMIT")
     << ", peak deflection " << vec(peak_deflection, 3) << " rad";
   return s.str();
 }

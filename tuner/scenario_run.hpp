@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <limits>
+#include "model/actuator_limits.hpp"
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -19,7 +20,8 @@ namespace ejtune {
 
 struct RunSettings {
   double tolerance = 1e-3;          ///< convergence band on ‖q − q_d‖∞ [rad]
-  Eigen::VectorXd torque_limit;     ///< |u_j| ≤ L_j (empty: none); the motors saturate there
+  ActuatorLimits limits;            ///< the motors saturate at the torque limit; every peak is checked
+  bool stop_on_limit = false;       ///< end a run at the end of the iteration that broke a limit (searches)
   double min_horizon = 10.0;        ///< first horizon tried [s] (at least three settle windows)
   double max_horizon = 240.0;       ///< longest horizon [s]; not converged by then = not converged
   bool adaptive = true;             ///< lengthen the horizon until converged is decided
@@ -46,7 +48,18 @@ struct ScenarioOutcome {
   Eigen::VectorXd peak_torque;            ///< max |u_j| applied
   Eigen::VectorXd peak_demanded_torque;   ///< max |u_j| commanded (before saturation)
   Eigen::VectorXd peak_deflection;        ///< max |θ_j − q_j|
+  Eigen::VectorXd peak_speed;             ///< max |q̇_j|
+  Eigen::VectorXd peak_spring_torque;     ///< max |K_j δ_j|
+  Eigen::VectorXd saturated_time;         ///< time the demanded |u_j| was above the torque limit [s]
   bool within_torque_limit = true;        ///< commanded peak ≤ the limit (true when no limit)
+  bool within_speed_limit = true;         ///< link speed peak ≤ the limit (true when no limit)
+  bool within_spring_torque_limit = true; ///< spring torque peak ≤ the limit (true when no limit)
+  /// The largest peak/limit − 1 over the three limits and the joints (−inf without limits).
+  double limit_excess = -std::numeric_limits<double>::infinity();
+  std::string limit_exceeded;             ///< the first limit broken, as the simulator names it
+  /// With a speed limit: t_min = max_j |q_d,j − q_0,j| / V_j, the shortest time the move can take.
+  std::optional<double> min_time;
+  bool withinLimits() const { return within_torque_limit && within_speed_limit && within_spring_torque_limit; }
   double final_error = 0.0;               ///< ‖q_d − q‖₂ at the end
   double last_update_error = 0.0;         ///< ‖q_d − q‖₂ just before the last update (0 if none)
   double horizon = 0.0;                   ///< the horizon of the deciding run [s]

@@ -51,11 +51,12 @@ GainSet splitGains(const Candidate& c, double alpha, double kp_margin) {
   set.gains.kd = c.kd;
   set.trigger = c.trigger;
   set.ramp = c.ramp;
+  set.ramp_speed = c.ramp_speed;
   return set;
 }
 
 Candidate candidateOf(const GainSet& set) {
-  return {set.gains.kp / set.gains.beta, set.gains.kd, set.trigger, set.ramp};
+  return {set.gains.kp / set.gains.beta, set.gains.kd, set.trigger, set.ramp, set.ramp_speed};
 }
 
 Range parseRange(const std::string& text, const std::string& flag) {

@@ -43,6 +43,7 @@ struct Candidate {
   Eigen::VectorXd kd;
   UpdateTrigger trigger;
   double ramp = 0.0;
+  Eigen::VectorXd ramp_speed;    ///< speed-limited ramp V_j (empty: none)
 };
 
 /// K_P and β from K_P': β = α (1 + margin)/min K_P' makes (b) hold with that margin and is the

@@ -20,6 +20,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kScanCutoff = 2.0;  // the scan's cut-off: twice the best worst case (+ 1 s)
+// The ramp speed as a fraction of the link speed limit (a variable when the arm has one): at 1
+// the motor reference moves at the limit itself, so the link, which lags and overshoots it a
+// little, may cross it; below a quarter the first move takes 6 t_min, slower than any start.
+constexpr Range kRampSpeedScale{0.25, 1.0};
 
 // CPU time of the whole process (every thread) [s].
 double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
@@ -27,7 +31,8 @@ double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_P
 // z ↔ candidate.
 class Encoding {
  public:
-  Encoding(int n, const SearchBounds& b, UpdateTrigger::Kind trigger) : n_(n), b_(b), trigger_(trigger) {
+  Encoding(int n, const SearchBounds& b, UpdateTrigger::Kind trigger, const Eigen::VectorXd& speed_limit)
+      : n_(n), b_(b), trigger_(trigger), speed_limit_(speed_limit) {
     for (int i = 0; i < n; ++i) add(std::log(b.kp_lower[i]), std::log(b.kp_upper[i]), 0.3);
     for (int i = 0; i < n; ++i) add(std::log(b.kd_lower[i]), std::log(b.kd_upper[i]), 0.3);
     if (trigger != UpdateTrigger::Kind::velocity && b.period.upper > b.period.lower) period_ = add(std::log(b.period.lower), std::log(b.period.upper), 0.15);
@@ -36,6 +41,7 @@ class Encoding {
       threshold_ = add(std::log(b.threshold.lower), std::log(b.threshold.upper), 0.5);
     if (trigger != UpdateTrigger::Kind::timer && b.min_dwell.upper > b.min_dwell.lower)
       dwell_ = add(b.min_dwell.lower, b.min_dwell.upper, 0.2);
+    if (speed_limit.size() == n) ramp_speed_ = add(kRampSpeedScale.lower, kRampSpeedScale.upper, 0.15);
   }
 
   int size() const { return static_cast<int>(lower_.size()); }
@@ -54,6 +60,8 @@ class Encoding {
     if (ramp_ >= 0) z[ramp_] = c.ramp;
     if (threshold_ >= 0) z[threshold_] = std::log(c.trigger.threshold);
     if (dwell_ >= 0) z[dwell_] = c.trigger.min_dwell;
+    if (ramp_speed_ >= 0)
+      z[ramp_speed_] = c.ramp_speed.size() == n_ ? (c.ramp_speed.array() / speed_limit_.array()).maxCoeff() : 1.0;
     for (int k = 0; k < size(); ++k) z[k] = std::clamp(z[k], lower_[k], upper_[k]);
     return z;
   }
@@ -69,6 +77,7 @@ class Encoding {
     c.trigger.threshold = threshold_ >= 0 ? std::exp(z[threshold_])
                                           : std::clamp(c.trigger.threshold, b_.threshold.lower, b_.threshold.upper);
     c.trigger.min_dwell = dwell_ >= 0 ? z[dwell_] : std::clamp(c.trigger.min_dwell, b_.min_dwell.lower, b_.min_dwell.upper);
+    if (ramp_speed_ >= 0) c.ramp_speed = z[ramp_speed_] * speed_limit_;
     return c;
   }
 
@@ -82,7 +91,8 @@ class Encoding {
   int n_;
   SearchBounds b_;
   UpdateTrigger::Kind trigger_;
-  int period_ = -1, ramp_ = -1, threshold_ = -1, dwell_ = -1;
+  Eigen::VectorXd speed_limit_;
+  int period_ = -1, ramp_ = -1, threshold_ = -1, dwell_ = -1, ramp_speed_ = -1;
   std::vector<double> lower_, upper_, step_;
 };
 
@@ -117,7 +127,13 @@ struct Driver {
     --budget;
     ++report.evaluations;
     const Candidate c = encoding.decode(z, defaults);
-    const Stage2Score s = scoreCandidate(plant, scenarios, c, options.run, horizon(c), false, pool);
+    // A candidate whose worst t_c comes later than the incumbent's cannot beat it: its runs end
+    // once they are outside the band a settle window past that (the window keeps the near
+    // misses ranked by their remaining error).
+    RunSettings run = options.run;
+    if (std::isfinite(best) && best_score.converged && best_score.within_limit)
+      run.converge_by = best + settleWindow(c.trigger, true);
+    const Stage2Score s = scoreCandidate(plant, scenarios, c, run, horizon(c), false, pool);
     if (s.value < best) {
       best = s.value;
       best_z.assign(z, z + encoding.size());
@@ -126,7 +142,7 @@ struct Driver {
         std::lock_guard lock(progress_mutex);
         std::cerr << "tune: stage 2 [" << report.algorithm << "] evaluation " << report.evaluations << ": score "
                   << s.value << (s.converged ? " s (all converged" : " (not all converged")
-                  << (s.within_limit ? ")" : ", torque above the limit)") << "\n";
+                  << (s.within_limit ? ")" : ", a peak above its limit)") << "\n";
       }
     }
     return s.value;
@@ -194,11 +210,11 @@ Stage2Score scoreOutcomes(const std::vector<ScenarioOutcome>& outcomes, const Ca
     }
     score.converged = score.converged && o.converged;
     worst = std::max(worst, value);
-    if (run.torque_limit.size() == o.peak_demanded_torque.size())
-      excess = std::max(excess, (o.peak_demanded_torque.array() / run.torque_limit.array() - 1.0).maxCoeff());
+    excess = std::max(excess, o.limit_excess);
   }
   score.within_limit = !(excess > 1e-9);
   score.value = worst;
+  // Above every feasible score (≤ 10 max_horizon), growing with the excess so the search sees a slope.
   if (!score.within_limit) score.value += 2.0 * run.max_horizon * (1.0 + 10.0 * excess);
   if (score.converged) score.worst_time = worst;
   return score;
@@ -209,6 +225,7 @@ GainSet loopGains(const Candidate& c) {
   set.gains = {c.kp_over_beta, c.kd, 1.0};  // the loop sees K_P/β only
   set.trigger = c.trigger;
   set.ramp = c.ramp;
+  set.ramp_speed = c.ramp_speed;
   return set;
 }
 
@@ -263,7 +280,7 @@ nlohmann::json Stage2Result::toJson() const {
   nlohmann::json j = {{"method", "NLopt derivative-free on the simulated worst-case convergence time"},
                       {"score", score.value},
                       {"converged", score.converged},
-                      {"within_torque_limit", score.within_limit},
+                      {"within_limits", score.within_limit},
                       {"worst_time", score.worst_time ? nlohmann::json(*score.worst_time) : nlohmann::json()},
                       {"start_score", start_score.value},
                       {"alternative_scores", [&] {
@@ -286,7 +303,7 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_seconds));
   const double cpu_deadline = processCpuSeconds() + options.max_cpu_seconds;
   const int n = static_cast<int>(start_candidate.kd.size());
-  const Encoding encoding(n, options.bounds, options.trigger);
+  const Encoding encoding(n, options.bounds, options.trigger, options.run.limits.speed);
   Stage2Result result;
   const Candidate start = encoding.decode(encoding.encode(start_candidate).data(), start_candidate);
 

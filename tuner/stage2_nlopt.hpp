@@ -57,7 +57,7 @@ struct Stage2Options {
 struct Stage2Score {
   double value = 0.0;
   bool converged = false;              ///< every tuning scenario converged
-  bool within_limit = true;            ///< every commanded peak within the torque limit
+  bool within_limit = true;            ///< every peak within its limit (torque demanded, speed, spring torque)
   bool complete = true;                ///< every scenario was run (scoreCandidates' CPU deadline)
   std::optional<double> worst_time;    ///< when converged
   double horizon = 0.0;

@@ -50,6 +50,13 @@ Candidate fallbackCandidate(const Arm& arm, const SearchBounds& b) {
   return c;
 }
 
+// With a link speed limit, every candidate's ramps start speed-limited at the limit itself
+// (stage 2 searches the fraction of it, stretchToLimits slows it down).
+Candidate withRampSpeed(Candidate c, const ActuatorLimits& limits) {
+  if (limits.speed.size() == c.kd.size()) c.ramp_speed = limits.speed;
+  return c;
+}
+
 // The textbook loop: the motor PD as stiff as the joint (K_P' = K), the rotor critically damped
 // on it (K_D = 2√(K_P' B)), iterations of 1 s with a 0.5-s ramp. Stage 2 scans it beside stage
 // 1's point: the surrogate is linearized at q_d and can be far off for large motions, this start
@@ -59,6 +66,15 @@ Candidate textbookCandidate(const Arm& arm, const SearchBounds& b) {
   c.trigger.period = std::clamp(1.0, b.period.lower, b.period.upper);
   c.ramp = std::clamp(0.5, b.ramp.lower, b.ramp.upper);
   return c;
+}
+
+std::string limitsText(const ActuatorLimits& limits) {
+  std::string s;
+  if (limits.torque.size()) s += "torque " + vectorText(limits.torque) + " Nm";
+  if (limits.speed.size()) s += std::string(s.empty() ? "" : ", ") + "speed " + vectorText(limits.speed) + " rad/s";
+  if (limits.spring_torque.size())
+    s += std::string(s.empty() ? "" : ", ") + "spring torque " + vectorText(limits.spring_torque) + " Nm";
+  return s.empty() ? "none" : s;
 }
 
 }  // namespace
@@ -75,7 +91,8 @@ nlohmann::json gainsJson(const GainSet& set) {
           {"period", set.trigger.hasTimer() ? nlohmann::json(set.trigger.period) : nlohmann::json()},
           {"threshold", velocity ? nlohmann::json(set.trigger.threshold) : nlohmann::json()},
           {"min_dwell", velocity ? nlohmann::json(set.trigger.min_dwell) : nlohmann::json()},
-          {"ramp", set.ramp}};
+          {"ramp", set.ramp},
+          {"ramp_speed", set.ramp_speed.size() ? toJsonArray(set.ramp_speed) : nlohmann::json()}};
 }
 
 TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
@@ -90,6 +107,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   };
   TuneResult result;
   result.mode = options.mode;
+  result.limits = options.limits;
   const bool strict = options.mode == TuneMode::strict;
   const Eigen::VectorXd& K = arm.drives.stiffness;
 
@@ -171,7 +189,8 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     surrogate.keepWorst({probe.kp_over_beta, probe.kd, probe.trigger.period, probe.ramp}, kSurrogateScenarios);
   }
   result.stage1 = runStage1(surrogate, s1);
-  Candidate start = result.stage1->found ? result.stage1->candidate : fallbackCandidate(arm, bounds);
+  Candidate start = withRampSpeed(result.stage1->found ? result.stage1->candidate : fallbackCandidate(arm, bounds),
+                                  options.limits);
   start.trigger.kind = options.trigger;
   say("stage 1 (Ipopt): predicted " + std::to_string(result.stage1->predicted_time) + " s with K_P/β " +
       vectorText(start.kp_over_beta) + ", K_D " + vectorText(start.kd) + ", T " +
@@ -186,7 +205,8 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   // steps of 1e-8 (RKF78; iiwa7: 10400 vs 16800 over 10 s) and t_c moves by ~10 ms of 3 s, well
   // inside what the band margin (stage2_band) covers.
   s2.run.absolute_tolerance = s2.run.relative_tolerance = 1e-6;
-  s2.run.torque_limit = options.torque_limit;
+  s2.run.limits = options.limits;
+  s2.run.stop_on_limit = options.limits.any();  // a candidate that breaks a limit is out: stop paying for it
   // Long enough for three settle windows of the longest period allowed.
   s2.run.max_horizon = std::min(options.max_horizon, std::max(options.stage2_max_horizon, 6.0 * bounds.period.upper));
   s2.evaluations = options.stage2_evaluations;
@@ -206,9 +226,19 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   say("stage 2: integration budget " + std::to_string(std::lround(s2.run.max_steps_per_second)) +
       " steps per simulated second (plant's fastest rate " +
       std::to_string(std::lround(plantFastestRate(plant, scenarios))) + " rad/s)");
-  s2.alternatives.push_back(textbookCandidate(arm, bounds));
+  s2.alternatives.push_back(withRampSpeed(textbookCandidate(arm, bounds), options.limits));
   s2.alternatives.back().trigger.kind = options.trigger;
   s2.progress = options.progress;
+  if (options.limits.any()) {
+    // Starts within the limits: stage 1 knows no peaks, the textbook loop ignores them.
+    start = stretchToLimits(plant, scenarios, start, bounds, s2.run, pool).candidate;
+    for (Candidate& c : s2.alternatives) {
+      const StretchedStart stretched = stretchToLimits(plant, scenarios, c, bounds, s2.run, pool);
+      say("stage 2: a start stretched " + std::to_string(stretched.rung) + " times to fit the limits (" +
+          (stretched.within ? "within them" : "still " + std::to_string(100.0 * stretched.excess) + " % above") + ")");
+      c = stretched.candidate;
+    }
+  }
   result.stage2 = runStage2(plant, scenarios, start, s2, pool);
   const Candidate& best = result.stage2->best;
 
@@ -246,7 +276,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   // Stage 3.
   VerificationOptions v;
   v.run.tolerance = options.tolerance;
-  v.run.torque_limit = options.torque_limit;
+  v.run.limits = options.limits;
   v.run.max_horizon = options.max_horizon;
   v.progress = options.progress;
   result.verification = verifyGains(plant, result.gains, scenarios, held_out, v, pool);
@@ -257,10 +287,11 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     result.feasible = false;
     result.reason = "the tuned gains violate the conditions: " + conditions.briefReport();
   }
-  if (strict && tuning.within_torque_limit < tuning.scenarios) {
+  if (strict && tuning.within_limits < tuning.scenarios) {
     result.feasible = false;
-    result.reason = "no gains satisfying (a)–(d) were found that keep the commanded torque within the limit " +
-                    vectorText(options.torque_limit) + " on every tuning scenario";
+    result.reason = "no gains satisfying (a)–(d) were found that keep every peak within the actuator limits "
+                    "on every tuning scenario (" + std::to_string(tuning.within_limits) + "/" +
+                    std::to_string(tuning.scenarios) + " within: " + limitsText(options.limits) + ")";
   }
   if (strict && result.feasible && !tuning.allConverged()) {
     result.feasible = false;
@@ -273,17 +304,17 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   if (!tuning.allConverged())
     result.warnings.push_back(std::to_string(tuning.scenarios - tuning.converged) + " of " +
                               std::to_string(tuning.scenarios) + " tuning scenarios did not converge");
-  if (tuning.within_torque_limit < tuning.scenarios)
-    result.warnings.push_back(std::to_string(tuning.scenarios - tuning.within_torque_limit) + " of " +
+  if (tuning.within_limits < tuning.scenarios)
+    result.warnings.push_back(std::to_string(tuning.scenarios - tuning.within_limits) + " of " +
                               std::to_string(tuning.scenarios) +
-                              " tuning scenarios command more torque than the limit");
+                              " tuning scenarios go above an actuator limit (torque, speed or spring torque)");
   if (held.scenarios && !held.allConverged())
     result.warnings.push_back(std::to_string(held.scenarios - held.converged) + " of " +
                               std::to_string(held.scenarios) + " held-out scenarios did not converge");
-  if (held.scenarios && held.within_torque_limit < held.scenarios)
-    result.warnings.push_back(std::to_string(held.scenarios - held.within_torque_limit) + " of " +
+  if (held.scenarios && held.within_limits < held.scenarios)
+    result.warnings.push_back(std::to_string(held.scenarios - held.within_limits) + " of " +
                               std::to_string(held.scenarios) +
-                              " held-out scenarios command more torque than the limit");
+                              " held-out scenarios go above an actuator limit (torque, speed or spring torque)");
   return finish(result);
 }
 
@@ -294,6 +325,7 @@ nlohmann::json TuneResult::toJson() const {
   j["reason"] = feasible ? nlohmann::json() : nlohmann::json(reason);
   if (feasible || verification) j["gains"] = gainsJson(gains);
   j["alpha"] = alpha;
+  j["limits"] = limitsJson(limits);
   if (alpha_result) j["alpha_bracket"] = alpha_result->toJson();
   j["conditions"] = check ? check->toJson() : nlohmann::json();
   j["predicted"] = predicted ? predicted->toJson() : nlohmann::json();
@@ -318,6 +350,7 @@ std::string TuneResult::briefReport() const {
   if (gains.trigger.kind != UpdateTrigger::Kind::timer)
     s << " thr " << gains.trigger.threshold << " min dwell " << gains.trigger.min_dwell << " s";
   s << ", ramp " << gains.ramp << " s";
+  if (gains.ramp_speed.size()) s << " at most " << vectorText(gains.ramp_speed) << " rad/s";
   if (verification) s << "\n" << verification->briefReport();
   for (const auto& w : warnings) s << "\nWARNING: " << w;
   return s.str();

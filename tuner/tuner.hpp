@@ -24,6 +24,7 @@
 #include "tuner/stage1_ipopt.hpp"
 #include "tuner/stage2_nlopt.hpp"
 #include "tuner/surrogate.hpp"
+#include "tuner/feasible_start.hpp"
 #include "tuner/verification.hpp"
 
 namespace ejtune {
@@ -37,7 +38,9 @@ struct TuneOptions {
   SurrogateKind surrogate = SurrogateKind::dwell;            ///< stage 1's model
   DriveModel model = DriveModel::reduced;
   double tolerance = 1e-3;                ///< convergence band [rad]
-  Eigen::VectorXd torque_limit;           ///< per joint [Nm]; empty: none
+  /// Constraints on every tuning scenario (SPEC §5): demanded torque, link speed, spring torque.
+  /// With a speed limit the reference ramps are speed-limited too (GainSet::ramp_speed).
+  ActuatorLimits limits;
   std::optional<double> alpha;            ///< α to use (an upper bound); else computed, certified
   /// When computed: certified to a relative gap of 1e-3. The conditions carry a relative margin
   /// of that order (kp_margin), so a tighter bracket changes the gains by less than the margin,
@@ -70,6 +73,7 @@ struct TuneResult {
   bool feasible = true;                   ///< false: strict and no admissible gains (see reason)
   std::string reason;                     ///< why not feasible
   GainSet gains;                          ///< the tuned set (γ included)
+  ActuatorLimits limits;                  ///< the limits tuned for
   double alpha = 0.0;                     ///< α used by the conditions (upper value of the bracket)
   std::optional<AlphaResult> alpha_result;  ///< when computed here
   std::optional<CheckResult> check;       ///< `ejtune check` on the tuned gains (its JSON is "conditions")

@@ -28,6 +28,9 @@ VerificationSummary summarize(const std::vector<ScenarioOutcome>& outcomes) {
   double worst = 0.0, sum = 0.0;
   for (const auto& o : outcomes) {
     if (o.within_torque_limit) ++s.within_torque_limit;
+    if (o.withinLimits()) ++s.within_limits;
+    if (o.converged && o.min_time && *o.min_time > 0)
+      s.worst_time_ratio = std::max(s.worst_time_ratio.value_or(0.0), *o.convergence_time / *o.min_time);
     if (!o.converged) continue;
     ++s.converged;
     worst = std::max(worst, *o.convergence_time);
@@ -36,6 +39,8 @@ VerificationSummary summarize(const std::vector<ScenarioOutcome>& outcomes) {
   if (s.allConverged()) {
     s.worst_time = worst;
     s.mean_time = sum / s.scenarios;
+  } else {
+    s.worst_time_ratio.reset();
   }
   return s;
 }
@@ -45,7 +50,9 @@ nlohmann::json VerificationSummary::toJson() const {
           {"converged", converged},
           {"worst_time", optionalJson(worst_time)},
           {"mean_time", optionalJson(mean_time)},
-          {"within_torque_limit", within_torque_limit}};
+          {"within_torque_limit", within_torque_limit},
+          {"within_limits", within_limits},
+          {"worst_time_ratio", optionalJson(worst_time_ratio)}};
 }
 
 VerificationSummary VerificationResult::tuning() const { return summarizeIf(outcomes, 0); }
@@ -55,7 +62,8 @@ nlohmann::json VerificationResult::toJson() const {
   nlohmann::json j = all().toJson();
   j["all_converged"] = all().allConverged();
   j["tolerance"] = tolerance;
-  j["torque_limit"] = torque_limit.size() ? toJsonArray(torque_limit) : nlohmann::json();
+  j["torque_limit"] = limits.torque.size() ? toJsonArray(limits.torque) : nlohmann::json();
+  j["limits"] = limitsJson(limits);
   j["tuning"] = tuning().toJson();
   j["held_out"] = heldOut().toJson();
   j["per_scenario"] = nlohmann::json::array();
@@ -70,7 +78,8 @@ std::string VerificationResult::briefReport() const {
   out << "verification: " << s.converged << "/" << s.scenarios << " scenarios converged";
   if (h.scenarios) out << " (held-out " << h.converged << "/" << h.scenarios << ")";
   if (s.worst_time) out << ", worst " << *s.worst_time << " s, mean " << *s.mean_time << " s";
-  if (torque_limit.size()) out << ", " << s.within_torque_limit << "/" << s.scenarios << " within the torque limit";
+  if (limits.any()) out << ", " << s.within_limits << "/" << s.scenarios << " within the limits";
+  if (s.worst_time_ratio) out << ", worst t_c/t_min " << *s.worst_time_ratio;
   return out.str();
 }
 
@@ -87,7 +96,7 @@ VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& se
                                const VerificationOptions& options, ThreadPool& pool) {
   const auto start = std::chrono::steady_clock::now();
   VerificationResult result;
-  result.torque_limit = options.run.torque_limit;
+  result.limits = options.run.limits;
   result.tolerance = options.run.tolerance;
   std::vector<std::pair<Scenario, bool>> all;
   for (const auto& s : tuning) all.emplace_back(s, false);

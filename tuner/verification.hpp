@@ -23,10 +23,13 @@ struct VerificationSummary {
   int scenarios = 0;
   int converged = 0;
   int within_torque_limit = 0;
+  int within_limits = 0;             ///< every peak within every limit
+  std::optional<double> worst_time_ratio;  ///< largest t_c / t_min (with a speed limit, all converged)
   std::optional<double> worst_time;  ///< largest t_c; empty unless every scenario converged
   std::optional<double> mean_time;   ///< mean t_c; empty unless every scenario converged
   bool allConverged() const { return scenarios > 0 && converged == scenarios; }
   bool allWithinLimit() const { return within_torque_limit == scenarios; }
+  bool allWithinLimits() const { return within_limits == scenarios; }
   nlohmann::json toJson() const;
 };
 
@@ -34,7 +37,7 @@ VerificationSummary summarize(const std::vector<ScenarioOutcome>& outcomes);
 
 struct VerificationResult {
   std::vector<ScenarioOutcome> outcomes;  ///< one per scenario, tuning ones first
-  Eigen::VectorXd torque_limit;           ///< the limit checked (empty: none)
+  ActuatorLimits limits;                  ///< the limits checked
   double tolerance = 1e-3;
   double seconds = 0.0;                   ///< wall time
 

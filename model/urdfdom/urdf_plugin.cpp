@@ -63,7 +63,10 @@ void copy(const urdf::ModelInterface& model, UrdfDocument& doc) {
       joint.axis = {j->axis.x, j->axis.y, j->axis.z};
       joint.mimic = static_cast<bool>(j->mimic);
       joint.has_limit = static_cast<bool>(j->limits);
-      if (j->limits) joint.lower = j->limits->lower, joint.upper = j->limits->upper;
+      if (j->limits) {
+        joint.lower = j->limits->lower, joint.upper = j->limits->upper;
+        joint.effort = j->limits->effort, joint.velocity = j->limits->velocity;
+      }
       doc.links[i].child_joints.push_back(static_cast<int>(doc.joints.size()));
       doc.joints.push_back(std::move(joint));
     }

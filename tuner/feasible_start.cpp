@@ -1,0 +1,76 @@
+#include "tuner/feasible_start.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/simulator.hpp"
+
+namespace ejtune {
+
+namespace {
+
+// Rungs of the ladder: 8 rungs of ×1.5 on the ramp reach 17× the first ramp (0.3 s → 5 s, the
+// longest sensible move) and ×0.8 on the ramp speed 0.21× the limit, the low end of stage 2's
+// ramp-speed range.
+constexpr int kRungs = 8;
+constexpr double kStretch = 1.5;
+constexpr double kSlowdown = 0.8;
+// A step cannot be stretched: the ladder starts from a ramp of this length [s] (the shortest
+// ramp of stage 2's scan beside 0).
+constexpr double kFirstRamp = 0.3;
+
+// The rung k of the ladder.
+Candidate rung(const Candidate& c, int k, const SearchBounds& bounds) {
+  if (k == 0) return c;
+  Candidate s = c;
+  const double ramp = std::min(bounds.ramp.upper, std::max(c.ramp, kFirstRamp) * std::pow(kStretch, k));
+  s.ramp = std::max(c.ramp, ramp);
+  s.trigger.period = std::clamp(c.trigger.period + (s.ramp - c.ramp), bounds.period.lower, bounds.period.upper);
+  if (s.ramp_speed.size()) s.ramp_speed = c.ramp_speed * std::pow(kSlowdown, k);
+  return s;
+}
+
+}  // namespace
+
+StretchedStart stretchToLimits(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
+                               const Candidate& candidate, const SearchBounds& bounds, const RunSettings& run,
+                               ThreadPool& pool) {
+  std::vector<Candidate> ladder;
+  for (int k = 0; k < kRungs; ++k) ladder.push_back(rung(candidate, k, bounds));
+  const std::size_t m = scenarios.size();
+  std::vector<double> excess(ladder.size() * m);
+  pool.parallelFor(excess.size(), [&](std::size_t k) {
+    const Candidate& c = ladder[k / m];
+    const Scenario& scenario = scenarios[k % m];
+    // Peaks only: a run needs its first two iterations, the first stretched to its move
+    // (1.5 max_j |Δq_j|/V_j at ramp speed V), not convergence; a run that breaks a limit ends with
+    // the iteration that broke it, one that converges once that is decided.
+    double first_move = c.ramp;
+    if (c.ramp_speed.size() == scenario.qd.size())
+      first_move = std::max(first_move, 1.5 * ((scenario.qd - scenario.q0).cwiseAbs().array() / c.ramp_speed.array()).maxCoeff());
+    RunSettings settings = run;
+    settings.adaptive = false;
+    settings.min_horizon = settings.max_horizon =
+        std::min(run.max_horizon, 2.0 * c.trigger.period + (first_move - c.ramp) + settleWindow(c.trigger, true));
+    settings.stop_on_limit = true;
+    settings.stop_when_converged = true;
+    GainSet set;
+    set.gains = {c.kp_over_beta, c.kd, 1.0};
+    set.trigger = c.trigger;
+    set.ramp = c.ramp;
+    set.ramp_speed = c.ramp_speed;
+    const ScenarioOutcome o = runScenario(plant, set, scenario, settings);
+    // A run that blew up is as far from fitting as can be.
+    excess[k] = o.diverged ? std::numeric_limits<double>::infinity() : std::max(0.0, o.limit_excess);
+  });
+  StretchedStart best;
+  best.excess = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kRungs; ++k) {
+    const double worst = *std::max_element(excess.begin() + k * m, excess.begin() + (k + 1) * m);
+    if (worst <= 1e-9) return {ladder[k], k, true, worst};
+    if (worst < best.excess) best = {ladder[k], k, false, worst};
+  }
+  return best;
+}
+
+}  // namespace ejtune
