@@ -54,7 +54,7 @@ BENCHMARK(BM_SurrogateSettle)->Unit(benchmark::kMicrosecond);
 
 void BM_Stage2Candidate(benchmark::State& state) {
   ThreadPool pool(1);
-  Candidate c{Eigen::Vector3d::Constant(1600), Eigen::Vector3d::Constant(400), {}, 0.0};
+  Candidate c{Eigen::Vector3d::Constant(1600), Eigen::Vector3d::Constant(400), {}, 0.0, {}};
   c.trigger.period = 1.5;
   RunSettings run;
   for (auto _ : state)

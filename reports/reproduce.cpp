@@ -101,7 +101,7 @@ ReproduceResult reproduceSeedScenarios(const ReproduceOptions& options) {
   ReproduceResult result;
   result.period = options.period;
   for (const SeedScenario& s : seedScenarios()) {
-    ScenarioOutcome o;
+    SeedRunOutcome o;
     o.scenario = s;
     result.scenarios.push_back(std::move(o));
   }
@@ -115,7 +115,7 @@ ReproduceResult reproduceSeedScenarios(const ReproduceOptions& options) {
   std::atomic<size_t> next{0};
   auto worker = [&] {
     for (size_t j = next++; j < jobs.size(); j = next++) {
-      ScenarioOutcome& o = result.scenarios[jobs[j].scenario];
+      SeedRunOutcome& o = result.scenarios[jobs[j].scenario];
       const SeedScenario& s = o.scenario;
       const Arm arm = seedArm(s.stiffness);
       const ElasticJointPlant plant(arm, DriveModel::reduced);

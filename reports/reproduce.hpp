@@ -39,7 +39,7 @@ struct ScenarioMeasures : RunConvergence {
   nlohmann::json toJson() const;
 };
 
-struct ScenarioOutcome {
+struct SeedRunOutcome {
   SeedScenario scenario;
   SimulationResult iterative, pd;
   ScenarioMeasures measured;
@@ -50,7 +50,7 @@ struct ScenarioOutcome {
 };
 
 struct ReproduceResult {
-  std::vector<ScenarioOutcome> scenarios;
+  std::vector<SeedRunOutcome> scenarios;
   double alpha = 0.0;        ///< α of the seed arm (certified upper bound), used by the conditions
   std::string alpha_source;
   double period = 3.0;

@@ -14,7 +14,7 @@
 namespace ejtune {
 namespace {
 
-const ScenarioOutcome& find(const ReproduceResult& r, const std::string& name) {
+const SeedRunOutcome& find(const ReproduceResult& r, const std::string& name) {
   for (const auto& o : r.scenarios)
     if (o.scenario.name == name) return o;
   throw std::runtime_error("no scenario " + name);
@@ -99,7 +99,7 @@ TEST(ReportsReproduce, SeedRunsBehaveAsThePhysicsSays) {
   ASSERT_EQ(r.scenarios.size(), 5u);
   // medium-zero: the report saw convergence in ~5 updates; so does the simulator (SPEC §2's
   // criterion), and the learned values reach their limits u → g(q_d), θ_d → q_d + K⁻¹g(q_d).
-  const ScenarioOutcome& mz = find(r, "medium-zero");
+  const SeedRunOutcome& mz = find(r, "medium-zero");
   EXPECT_TRUE(mz.measured.converged);
   EXPECT_LE(mz.measured.iterations, 7);
   const UpdateRecord& last = mz.iterative.updates.back();
@@ -107,7 +107,7 @@ TEST(ReportsReproduce, SeedRunsBehaveAsThePhysicsSays) {
   const Eigen::VectorXd limit = mz.scenario.q_desired + mz.gravity_at_target.cwiseQuotient(mz.scenario.stiffness);
   EXPECT_LT((last.theta_d - limit).cwiseAbs().maxCoeff(), 1e-4);
   // low-kd200: no convergence and θ oscillates more than with the report's high K_D.
-  const ScenarioOutcome& kd200 = find(r, "low-kd200");
+  const SeedRunOutcome& kd200 = find(r, "low-kd200");
   EXPECT_FALSE(kd200.measured.converged);
   EXPECT_GT(kd200.measured.theta_amplitude, 5 * find(r, "low").measured.theta_amplitude);
   // The theory column: the report chose γ = 35 for "high" inside the bounds and said "medium"
@@ -125,7 +125,7 @@ TEST(ReportsReproduce, SeedRunsBehaveAsThePhysicsSays) {
 TEST(ReportsReproduce, PdBaselineSettlesAtItsStaticRestPoint) {
   const ReproduceResult& r = seedRuns();
   for (const char* name : {"high", "medium"}) {
-    const ScenarioOutcome& o = find(r, name);
+    const SeedRunOutcome& o = find(r, name);
     const Eigen::VectorXd q = pdRestPoint(seedArm(o.scenario.stiffness), o.scenario);
     EXPECT_LT((o.pd.final_q - q).cwiseAbs().maxCoeff(), 2e-3) << name;
     EXPECT_NEAR(o.pd.final_error, (o.scenario.q_desired - q).norm(), 2e-3) << name;
