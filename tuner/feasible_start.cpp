@@ -10,11 +10,11 @@ namespace ejtune {
 namespace {
 
 // Rungs of the ladder: 8 rungs of ×1.5 on the ramp reach 17× the first ramp (0.3 s → 5 s, the
-// longest sensible move) and ×0.8 on the ramp speed 0.21× the limit, the low end of stage 2's
-// ramp-speed range.
+// longest sensible move) and ×0.85 on the ramp speed 0.32× where it started, near the low end of
+// stage 2's ramp-speed range.
 constexpr int kRungs = 8;
 constexpr double kStretch = 1.5;
-constexpr double kSlowdown = 0.8;
+constexpr double kSlowdown = 0.85;
 // A step cannot be stretched: the ladder starts from a ramp of this length [s] (the shortest
 // ramp of stage 2's scan beside 0).
 constexpr double kFirstRamp = 0.3;

@@ -50,10 +50,14 @@ Candidate fallbackCandidate(const Arm& arm, const SearchBounds& b) {
   return c;
 }
 
-// With a link speed limit, every candidate's ramps start speed-limited at the limit itself
-// (stage 2 searches the fraction of it, stretchToLimits slows it down).
+// With a link speed limit, every candidate's ramps start speed-limited just below the limit:
+// the link follows the cubic reference with a small lag and overshoot (iiwa7: its peak speed is
+// the reference's to 1 %), so a reference at the limit itself would cross it by that much.
+// Stage 2 then searches the fraction, stretchToLimits slows it down where a peak still breaks.
+constexpr double kStartRampSpeed = 0.95;
+
 Candidate withRampSpeed(Candidate c, const ActuatorLimits& limits) {
-  if (limits.speed.size() == c.kd.size()) c.ramp_speed = limits.speed;
+  if (limits.speed.size() == c.kd.size()) c.ramp_speed = kStartRampSpeed * limits.speed;
   return c;
 }
 
