@@ -12,6 +12,7 @@
 #include "analysis/alpha_optimization.hpp"
 #include "analysis/alpha_planar.hpp"
 #include "analysis/alpha_sampling.hpp"
+#include "analysis/alpha_uncertain.hpp"
 #include "analysis/simulation_result.hpp"
 #include "model/input_error.hpp"
 
@@ -28,15 +29,6 @@ nlohmann::json pointJson(const AlphaPoint& p) {
 // DIRECT-L's share: enough to see every hill of a 6-link arm, small next to the samples.
 long globalEvaluations(int n) { return std::min<long>(5000, 100L * n * n); }
 
-std::unique_ptr<BoxBound> chooseBoxBound(const Arm& arm, const AlphaDomain& domain,
-                                         AlphaOptions::BoxBound choice) {
-  if (choice != AlphaOptions::BoxBound::enclosure && arm.planar()) return makePlanarBoxBound(*arm.planar());
-  if (choice == AlphaOptions::BoxBound::planar_structure)
-    throw InputError(arm.source_file.empty() ? arm.name : arm.source_file, 0, "kind",
-                     "the planar α bound needs a planar arm");
-  return makeEnclosureBoxBound(*arm.rigid, domain);
-}
-
 std::string vectorText(const Eigen::VectorXd& v) {
   std::ostringstream s;
   s << "[";
@@ -46,6 +38,15 @@ std::string vectorText(const Eigen::VectorXd& v) {
 }
 
 }  // namespace
+
+std::unique_ptr<BoxBound> chooseBoxBound(const Arm& arm, const AlphaDomain& domain,
+                                         AlphaOptions::BoxBound choice) {
+  if (choice != AlphaOptions::BoxBound::enclosure && arm.planar()) return makePlanarBoxBound(*arm.planar());
+  if (choice == AlphaOptions::BoxBound::planar_structure)
+    throw InputError(arm.source_file.empty() ? arm.name : arm.source_file, 0, "kind",
+                     "the planar α bound needs a planar arm");
+  return makeEnclosureBoxBound(*arm.rigid, domain);
+}
 
 const char* toString(AlphaOptions::Method method) {
   switch (method) {
@@ -58,6 +59,8 @@ const char* toString(AlphaOptions::Method method) {
 }
 
 AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
+  // An uncertain arm: α is the sup over q and the parameters g depends on (alpha_uncertain.hpp).
+  if (options.over_uncertainty && arm.uncertainty.changesGravity()) return computeAlphaOverUncertainty(arm, options);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -156,6 +159,7 @@ nlohmann::json AlphaResult::toJson() const {
   j["relative_width"] = finite(lower > 0 ? width() / lower : kInfinity);
   j["stop_reason"] = stop_reason.empty() ? nlohmann::json() : nlohmann::json(stop_reason);
   j["domain"] = domain;
+  if (worst_case) j["worst_case"] = worst_case->toJson();
   j["details"] = details;
   return j;
 }
@@ -189,6 +193,17 @@ std::string AlphaResult::fullReport() const {
     s << "  optimization: DIRECT-L " << d["global"]["lower"].get<double>() << ", after "
       << d["polishes"].get<int>() << " polishes " << d["lower"].get<double>() << " ("
       << d["evaluations"].get<long>() << " evaluations)\n";
+  }
+  if (details.contains("uncertainty")) {
+    const auto& d = details["uncertainty"];
+    s << "  over the uncertainty: sup over q and " << d["vertex_count"].get<long>()
+      << " parameter vertices (convexity of ‖·‖₂ in the affine ∂g/∂q); " << d["searched"].get<int>()
+      << " searched, " << d["settled_by_root_bound"].get<int>() << " settled by their root bound, "
+      << d["branch_and_bound"].get<int>() << " branched\n";
+    if (worst_case) {
+      s << "  worst case: payload " << worst_case->payload_mass << " kg, link mass scale "
+        << vectorText(worst_case->mass_scale) << "; the method lines below are those of the vertex searched first\n";
+    }
   }
   if (details.contains("certified")) {
     const auto& d = details["certified"];

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include <Eigen/Dense>
@@ -41,6 +42,9 @@ struct AlphaOptions {
   bool progress = false;      ///< progress lines on stderr (from 1 s into a run, then every second)
   BoxBound box_bound = BoxBound::automatic;
   int polish_starts = 8;      ///< optimization: local polishes from the best samples
+  /// An arm with an uncertain payload or link masses: α is the sup over q and those parameters
+  /// (alpha_uncertain.hpp). false: the nominal arm only.
+  bool over_uncertainty = true;
 };
 
 struct AlphaResult {
@@ -54,6 +58,8 @@ struct AlphaResult {
   std::string stop_reason;     ///< why the certified search stopped ("gap reached", "budget")
   std::string domain;          ///< "torus" or "limits"
   nlohmann::json details;      ///< per-method numbers
+  /// Over an uncertain arm: the plant where `lower` is attained (the parameters that bind).
+  std::optional<PlantParameters> worst_case;
 
   double best() const { return lower; }
   /// upper − lower (+inf when not certified).

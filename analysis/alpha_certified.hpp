@@ -31,6 +31,11 @@ class BoxBound {
 /// has no enclosure.
 std::unique_ptr<BoxBound> makeEnclosureBoxBound(const RigidBodyModel& model, const AlphaDomain& domain);
 
+/// The bound AlphaOptions::box_bound asks for: the planar structure for planar arms (unless the
+/// enclosure is forced), else the model's enclosure (nullptr when it has none). Throws InputError
+/// when the planar bound is forced on another kind.
+std::unique_ptr<BoxBound> chooseBoxBound(const Arm& arm, const AlphaDomain& domain, AlphaOptions::BoxBound choice);
+
 struct CertifiedOutcome {
   AlphaPoint best;           ///< the best evaluated point (a lower bound)
   double upper = 0.0;        ///< proven bound on α over the domain

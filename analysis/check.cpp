@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "analysis/simulation_result.hpp"  // toJsonArray
+#include "model/uncertain_plant.hpp"
 #include "model/input_error.hpp"
 
 namespace ejtune {
@@ -27,6 +28,7 @@ void resolveAlpha(const Arm& arm, const CheckOptions& options, CheckResult& r) {
     // one, the lower end is all there is, and the conditions then prove nothing (see runCheck).
     r.alpha = r.alpha_certified ? computed.upper : computed.lower;
     r.alpha_details = computed.toJson();
+    r.alpha_worst_case = computed.worst_case;
   }
   // α so small that λ_min(K)/α overflows: no gravity (to working precision), nothing to check.
   if (!std::isfinite(arm.drives.stiffness.minCoeff() / r.alpha)) {
@@ -45,9 +47,11 @@ CheckResult runCheck(const Arm& arm, const IterativeGains& gains, const CheckOpt
   CheckResult r;
   r.arm = arm.name;
   r.stiffness = arm.drives.stiffness;
+  r.condition_stiffness = softestStiffness(arm);  // the worst case of (a) (check.hpp)
+  r.uncertainty = arm.uncertainty;
   r.gains = gains;
   resolveAlpha(arm, options, r);
-  r.conditions = checkConditions(arm.drives.stiffness, gains, r.alpha, options.conditions);
+  r.conditions = checkConditions(r.condition_stiffness, gains, r.alpha, options.conditions);
   if (r.alpha_source == "computed" && !r.alpha_certified && r.conditions.guarantee) {
     // Conditions met with a lower bound on α only: no proof, so no contraction factor either.
     r.conditions.guarantee = false;
@@ -72,6 +76,7 @@ nlohmann::json CheckResult::toJson() const {
   if (!alpha_details.is_null()) j["alpha_bracket"]["details"] = alpha_details;
   if (global_gain) j["global_gain"] = global_gain->toJson();
   if (statics) j["static"] = statics->toJson();
+  if (!uncertainty.empty()) j["worst_case"] = worstCaseJson();
   // Which number is a proof and which an estimate (see the headers of each part).
   j["proven"] = {{"rho_bound", conditions.guarantee},
                  {"rho_bound_needs", alpha_certified ? "nothing more (α certified)"
@@ -83,6 +88,32 @@ nlohmann::json CheckResult::toJson() const {
   j["stiffness"] = toJsonArray(stiffness);
   j["kp"] = toJsonArray(gains.kp);
   j["beta"] = gains.beta;
+  return j;
+}
+
+nlohmann::json CheckResult::worstCaseJson() const {
+  // Where α is attained: this check's own computation, or the one recorded in alpha_details
+  // (tune passes its α in and copies the bracket's JSON, worst case included).
+  nlohmann::json at = alpha_worst_case ? alpha_worst_case->toJson()
+                      : alpha_details.is_object() && alpha_details.contains("worst_case")
+                          ? alpha_details["worst_case"]
+                          : nlohmann::json();
+  nlohmann::json j;
+  if (at.is_null() && !uncertainty.changesGravity()) {  // α is the nominal one: no parameter enters g
+    j["alpha_payload"] = uncertainty.payload ? uncertainty.payload->mass_lower : 0.0;
+    j["alpha_mass_scale"] = toJsonArray(Eigen::VectorXd(Eigen::VectorXd::Ones(stiffness.size())));
+  } else {
+    j["alpha_payload"] = at.is_null() ? nlohmann::json() : at["payload_mass"];
+    j["alpha_mass_scale"] = at.is_null() ? nlohmann::json() : at["mass_scale"];
+  }
+  j["alpha"] = alpha;
+  j["alpha_source"] = alpha_source;
+  j["stiffness_scale"] = 1.0 - uncertainty.stiffness_tolerance;
+  j["stiffness"] = toJsonArray(condition_stiffness);
+  j["stiffness_min"] = condition_stiffness.minCoeff();
+  j["uncertainty"] = uncertainty.toJson();
+  j["binds"] = "(a) with λ_min((1 − r_K) K) and the largest α of the set; (b) with that α; (c), (d) plant-free";
+  j["static_and_global_gain"] = "on the nominal plant";
   return j;
 }
 
@@ -109,7 +140,15 @@ std::string CheckResult::fullReport() const {
       << (alpha_certified ? "upper end certified" : "upper end NOT certified");
   else
     s << " by the user, taken as an upper bound";
-  s << ")\n\n" << conditions.fullReport() << "\n";
+  s << ")\n";
+  if (!uncertainty.empty()) {
+    const nlohmann::json w = worstCaseJson();
+    s << "worst case of the uncertain arm: α at payload "
+      << (w["alpha_payload"].is_null() ? std::string("?") : std::to_string(w["alpha_payload"].get<double>())) << " kg, mass scale "
+      << (w["alpha_mass_scale"].is_null() ? std::string("?") : w["alpha_mass_scale"].dump()) << "; springs × "
+      << (1.0 - uncertainty.stiffness_tolerance) << ", λ_min(K) = " << condition_stiffness.minCoeff() << "\n";
+  }
+  s << "\n" << conditions.fullReport() << "\n";
   if (global_gain) s << "\n" << global_gain->fullReport() << "\n";
   if (statics) s << "\n" << statics->fullReport() << "\n";
   s << "\nProven: ρ_bound " << (conditions.guarantee ? "(conditions hold)" : "— no guarantee (conditions fail)");

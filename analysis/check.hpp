@@ -4,6 +4,13 @@
 //
 // α: the conditions need an *upper* bound on sup‖∂g/∂q‖₂, so they use the upper end of the α
 // bracket (the safe side); both ends are reported. A user-given α is taken as that upper bound.
+//
+// An uncertain arm (SPEC §5): α is the sup over q and the payload/mass parameters
+// (alpha_uncertain.hpp) and K is the softest of the set, (1 − r_K) K. That pair is the worst case
+// of every plant at once: (a) λ_min(K) > γα and (b) λ_min(K_P) > α only get easier as α falls or K
+// grows, (c) and (d) do not involve the plant, so one γ and β satisfying them with
+// (sup α, λ_min((1 − r_K)K)) satisfy them on every plant of the set, and ρ_bound holds for each.
+// α does not depend on K, so the worst α and the softest springs may be taken at different corners.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -32,7 +39,11 @@ struct CheckOptions {
 
 struct CheckResult {
   std::string arm;
-  Eigen::VectorXd stiffness;
+  Eigen::VectorXd stiffness;       ///< the arm's nominal K
+  /// The K the conditions use: the softest of the set, (1 − r_K) K (= K without a tolerance).
+  Eigen::VectorXd condition_stiffness;
+  Uncertainty uncertainty;         ///< the arm's; not empty: the conditions are for the worst case
+  std::optional<PlantParameters> alpha_worst_case;  ///< where the computed α is attained
   IterativeGains gains;
   std::string alpha_source;        ///< "given" or "computed"
   double alpha_lower = 0.0, alpha_upper = 0.0;
@@ -44,8 +55,11 @@ struct CheckResult {
   std::optional<StaticSequence> statics;
 
   /// SPEC §8: {"conditions": {a, b, c, d}, "all_hold", "alpha", "gamma_max", "beta_max",
-  /// "rho_bound", "static": {"rho_local", "iterations"}} plus labelled extras.
+  /// "rho_bound", "static": {"rho_local", "iterations"}} plus labelled extras; with uncertainty
+  /// "worst_case": {"alpha_payload", "alpha_mass_scale", "stiffness_scale", "stiffness", ...}.
   nlohmann::json toJson() const;
+  /// The "worst_case" object: which corner binds.
+  nlohmann::json worstCaseJson() const;
   std::string briefReport() const;
   std::string fullReport() const;
 };

@@ -11,6 +11,7 @@ namespace {
 
 struct AlphaFlags {
   ArmFlags arm;
+  UncertaintyFlags uncertainty;
   OutputFlags output;
   std::string method = "all", samples, seed, sampler, rtol, max_seconds, max_boxes, bound;
   bool quiet = false;
@@ -51,7 +52,8 @@ AlphaOptions parseOptions(const AlphaFlags& f) {
 }
 
 int run(const AlphaFlags& f) {
-  const Arm arm = loadArm(f.arm);  // --stiffness is accepted and checked, α does not depend on K
+  Arm arm = loadArm(f.arm);  // --stiffness is accepted and checked, α does not depend on K
+  applyUncertaintyFlags(f.uncertainty, arm);  // nor on the stiffness tolerance
   const AlphaOptions options = parseOptions(f);
   if (options.box_bound == AlphaOptions::BoxBound::planar_structure && !arm.planar())
     throw InputError("--bound", 0, "--bound", "planar needs a planar arm");
@@ -67,6 +69,7 @@ const Registrar registrar({10, [](CLI::App& app) -> std::function<int()> {
   auto flags = std::make_shared<AlphaFlags>();
   CLI::App* sub = app.add_subcommand("alpha", "bracket α = max ‖∂g/∂q‖₂ over the joint domain");
   addArmFlags(sub, flags->arm);
+  addUncertaintyFlags(sub, flags->uncertainty);
   sub->add_option("--method", flags->method, "sampling|optimization|certified|all (default all)");
   sub->add_option("--samples", flags->samples, "sampling: number of configurations (default 20000)");
   sub->add_option("--seed", flags->seed, "sampling seed (default 1)");

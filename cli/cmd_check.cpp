@@ -13,6 +13,7 @@ namespace {
 
 struct CheckFlags {
   ArmFlags arm;
+  UncertaintyFlags uncertainty;
   GainFlags gains;
   OutputFlags output;
   std::string qd, q0, alpha, tol, iterations, reduction, samples, seed;
@@ -33,7 +34,8 @@ long countFlag(const std::string& text, const std::string& flag, long minimum) {
 }
 
 int run(const CheckFlags& f) {
-  const Arm arm = loadArm(f.arm);
+  Arm arm = loadArm(f.arm);
+  applyUncertaintyFlags(f.uncertainty, arm);
   const int n = arm.dof();
   const GainSet set = resolveGainSet(f.gains, n);
   CheckOptions options;
@@ -81,6 +83,7 @@ const Registrar registrar({20, [](CLI::App& app) -> std::function<int()> {
   CLI::App* sub = app.add_subcommand(
       "check", "convergence conditions (a)–(d), ρ_bound and the infinite-dwell iteration map (ρ_local)");
   addArmFlags(sub, flags->arm);
+  addUncertaintyFlags(sub, flags->uncertainty);
   addGainFlags(sub, flags->gains, false);
   sub->add_option("--qd", flags->qd, "desired link position q_d: adds the static sequence and ρ_local [rad]");
   sub->add_option("--q0", flags->q0, "Newton start of the first iteration (default q_d) [rad]");

@@ -13,6 +13,7 @@ namespace {
 
 struct TuneFlags {
   ArmFlags arm;
+  UncertaintyFlags uncertainty;
   OutputFlags output;
   std::string mode = "strict", trigger = "timer", surrogate = "dwell", model = "reduced";
   ScenarioFlags scenario;
@@ -26,7 +27,8 @@ struct TuneFlags {
 };
 
 int run(const TuneFlags& f) {
-  const Arm arm = loadArm(f.arm);
+  Arm arm = loadArm(f.arm);
+  applyUncertaintyFlags(f.uncertainty, arm);
   const int n = arm.dof();
   TuneOptions options;
   if (f.mode == "strict") options.mode = TuneMode::strict;
@@ -79,6 +81,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   auto flags = std::make_shared<TuneFlags>();
   CLI::App* sub = app.add_subcommand("tune", "find the gains that converge fastest, verified in simulation");
   addArmFlags(sub, flags->arm);
+  addUncertaintyFlags(sub, flags->uncertainty);
   sub->add_option("--mode", flags->mode, "strict: impose (a)-(d); relaxed: report them only (default strict)");
   addScenarioFlags(sub, flags->scenario, "seed of --random; held-out scenarios use seed + 1 (default 1)",
                    "a start (with --qd), always part of the tuning set", "a target (with --q0)");

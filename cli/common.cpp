@@ -46,6 +46,63 @@ Arm loadArm(const ArmFlags& flags) {
   return arm;
 }
 
+void addUncertaintyFlags(CLI::App* sub, UncertaintyFlags& flags) {
+  sub->add_option("--payload", flags.payload,
+                  "payload mass range LO:HI [kg] (or one mass), a point on the last link; overrides the arm file");
+  sub->add_option("--payload-at", flags.payload_at,
+                  "where the payload sits: planar X,Y along/across the last link (default its tip), "
+                  "URDF X,Y,Z in the last link's frame (default its origin) [m]");
+  sub->add_option("--stiffness-tolerance", flags.stiffness_tolerance,
+                  "each K_i anywhere in [(1 − r)K_i, (1 + r)K_i], 0 ≤ r < 1");
+  sub->add_option("--mass-tolerance", flags.mass_tolerance,
+                  "each link mass and inertia scaled by a factor in [1 − r, 1 + r], 0 ≤ r < 1");
+}
+
+void applyUncertaintyFlags(const UncertaintyFlags& flags, Arm& arm) {
+  Uncertainty& u = arm.uncertainty;
+  if (!flags.payload.empty()) {
+    const size_t colon = flags.payload.find(':');
+    PayloadUncertainty p = u.payload.value_or(PayloadUncertainty{});
+    if (colon == std::string::npos) {
+      p.mass_lower = p.mass_upper = parseScalarFlag(flags.payload, "--payload");
+    } else {
+      if (flags.payload.find(':', colon + 1) != std::string::npos)
+        throw InputError("--payload", 0, "--payload", "must be LO:HI (one colon) or one mass, not '" + flags.payload + "'");
+      p.mass_lower = parseScalarFlag(flags.payload.substr(0, colon), "--payload");
+      p.mass_upper = parseScalarFlag(flags.payload.substr(colon + 1), "--payload");
+    }
+    if (const std::string problem = payloadMassProblem(p.mass_lower, p.mass_upper); !problem.empty())
+      throw InputError("--payload", 0, "--payload", problem);
+    u.payload = p;
+  }
+  if (!flags.payload_at.empty()) {
+    if (!u.payload)
+      throw InputError("--payload-at", 0, "--payload-at", "needs a payload (--payload LO:HI or the arm file's uncertainty.payload)");
+    std::vector<double> values;
+    try {
+      values = evaluateList(flags.payload_at);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--payload-at", 0, "--payload-at", e.what());
+    }
+    const size_t want = arm.kind == ArmKind::planar ? 2 : 3;
+    if (values.size() != want)
+      throw InputError("--payload-at", 0, "--payload-at",
+                       arm.kind == ArmKind::planar ? "needs X,Y (along, across the last link) for a planar arm"
+                                                   : "needs X,Y,Z (in the last link's frame) for a URDF arm");
+    for (double x : values)
+      if (!std::isfinite(x)) throw InputError("--payload-at", 0, "--payload-at", "must be finite");
+    u.payload->at = Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<int>(want));
+  }
+  const auto tolerance = [](const std::string& text, const std::string& flag) {
+    const double r = parseScalarFlag(text, flag);
+    if (const std::string problem = toleranceProblem(r); !problem.empty()) throw InputError(flag, 0, flag, problem);
+    return r;
+  };
+  if (!flags.stiffness_tolerance.empty())
+    u.stiffness_tolerance = tolerance(flags.stiffness_tolerance, "--stiffness-tolerance");
+  if (!flags.mass_tolerance.empty()) u.mass_tolerance = tolerance(flags.mass_tolerance, "--mass-tolerance");
+}
+
 Eigen::VectorXd parseVectorFlag(const std::string& text, int n, const std::string& flag) {
   std::vector<double> values;
   try {

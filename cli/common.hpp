@@ -37,6 +37,15 @@ struct ArmFlags {
 void addArmFlags(CLI::App* sub, ArmFlags& flags);
 Arm loadArm(const ArmFlags& flags);
 
+/// What the user does not know (SPEC §5, §8): --payload LO:HI, --payload-at X,Y[,Z],
+/// --stiffness-tolerance r, --mass-tolerance r. They override the arm file's `uncertainty:`.
+struct UncertaintyFlags {
+  std::string payload, payload_at, stiffness_tolerance, mass_tolerance;
+};
+void addUncertaintyFlags(CLI::App* sub, UncertaintyFlags& flags);
+/// Puts the flags on top of arm.uncertainty. InputError naming the flag for a bad value.
+void applyUncertaintyFlags(const UncertaintyFlags& flags, Arm& arm);
+
 /// A vector flag: comma-separated `pi` expressions, n entries or one broadcast to all.
 Eigen::VectorXd parseVectorFlag(const std::string& text, int n, const std::string& flag);
 /// A scalar flag with `pi` expressions.

@@ -9,6 +9,8 @@
 
 #include "model/planar_arm.hpp"
 #include "model/rigid_body_model.hpp"
+#include "model/spatial_chain.hpp"
+#include "model/uncertainty.hpp"
 
 namespace ejtune {
 
@@ -41,6 +43,11 @@ struct Arm {
   JointDrives drives;
   std::optional<JointLimits> limits;  ///< the α domain when given
   std::shared_ptr<const RigidBodyModel> rigid;
+  /// URDF arms: the chain's joints and bodies as read (before rotor masses are merged), so that a
+  /// plant with other masses or a payload can be rebuilt (model/uncertain_plant.hpp).
+  std::vector<SpatialJointDescription> urdf_joints;
+  /// What is not known about the arm (SPEC §5, §9 `uncertainty:`); empty: the nominal arm only.
+  Uncertainty uncertainty;
 
   int dof() const { return rigid ? rigid->dof() : 0; }
   /// The closed-form planar model, or nullptr for other kinds.

@@ -178,7 +178,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
     throw InputError(path, e.mark.line + 1, "", "not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw InputError(path, 1, "", "an arm file must be a YAML mapping (SPEC §9)");
-  r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints"});
+  r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints", "uncertainty"});
 
   Arm arm;
   arm.source_file = path;
@@ -222,6 +222,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       chain = loadUrdfChain(arm.urdf_file, arm.gravity, std::vector<double>(m.data(), m.data() + n), path);
     }
     arm.rigid = chain.model;
+    arm.urdf_joints = chain.joints;
     // The URDF's limits are the α domain; a continuous joint among limited ones spans a full
     // turn, [−π, π] (the torus in that coordinate).
     if (!arm.limits && chain.lower.array().isFinite().any()) {
@@ -233,6 +234,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       arm.limits = box;
     }
   }
+  if (root["uncertainty"]) arm.uncertainty = readUncertainty(root["uncertainty"], path, arm.kind == ArmKind::planar);
   return arm;
 }
 

@@ -161,6 +161,7 @@ class ChainBuilder {
       fail(e.what());
     }
     const int n = static_cast<int>(joints.size());
+    info.joints = joints;
     info.lower = Eigen::Map<const Eigen::VectorXd>(lower.data(), n);
     info.upper = Eigen::Map<const Eigen::VectorXd>(upper.data(), n);
     info.has_limits = true;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/rigid_body_model.hpp"
+#include "model/spatial_chain.hpp"
 
 namespace ejtune {
 
@@ -15,6 +16,7 @@ struct UrdfChainInfo {
   std::vector<std::string> joint_names;          ///< revolute joints in chain order
   Eigen::VectorXd lower, upper;                  ///< the URDF's limits (±inf where none)
   bool has_limits = false;                       ///< every joint carries a limit
+  std::vector<SpatialJointDescription> joints;   ///< what the chain was built from (rotor masses not merged)
 };
 
 /// Loads a URDF file as a serial chain. `gravity` is g0 [m/s²]. `rotor_mass` (may be empty)

@@ -1,5 +1,7 @@
 #include "tuner/tuner.hpp"
 
+#include "model/uncertain_plant.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -92,6 +94,9 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   result.mode = options.mode;
   const bool strict = options.mode == TuneMode::strict;
   const Eigen::VectorXd& K = arm.drives.stiffness;
+  // The conditions' K: the softest springs of an uncertain arm, (1 − r_K) K, with α the sup over
+  // the set (computeAlpha): the worst case of every plant (analysis/check.hpp). = K when certain.
+  const Eigen::VectorXd K_conditions = softestStiffness(arm);
 
   // α: the upper value of the bracket is what the conditions need.
   if (options.alpha) {
@@ -124,7 +129,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
 
   // Strict: K alone decides whether any γ, β exist (SPEC §4).
   const ConditionsResult for_k =
-      checkConditions(K, {Eigen::VectorXd::Constant(K.size(), 2.0 * result.alpha), K, 0.1}, result.alpha);
+      checkConditions(K_conditions, {Eigen::VectorXd::Constant(K.size(), 2.0 * result.alpha), K, 0.1}, result.alpha);
   SearchBounds bounds = resolveBounds(options.bounds, K, arm.drives.rotor_inertia);
   if (!options.tune_ramp) bounds.ramp.upper = bounds.ramp.lower;
   if (strict) {
@@ -159,7 +164,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   Stage1Options s1;
   s1.strict = strict;
   s1.alpha = result.alpha;
-  s1.stiffness = K;
+  s1.stiffness = K_conditions;
   s1.rotor_inertia = arm.drives.rotor_inertia;
   s1.bounds = bounds;
   s1.with_ramp = bounds.ramp.upper > bounds.ramp.lower;
@@ -214,7 +219,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
 
   // β, γ: the smallest β for which (b) holds, the best γ for K (analysis/conditions).
   result.gains = splitGains(best, result.alpha, options.kp_margin);
-  result.gains.gamma = checkConditions(K, result.gains.gains, result.alpha).gamma;
+  result.gains.gamma = checkConditions(K_conditions, result.gains.gains, result.alpha).gamma;
   {
     // What `ejtune check --gamma γ --qd q_d --q0 q_0` prints for the tuned gains (first scenario).
     CheckOptions check;
