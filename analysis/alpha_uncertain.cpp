@@ -8,6 +8,7 @@
 
 #include "analysis/alpha_certified.hpp"
 #include "analysis/alpha_objective.hpp"
+#include "analysis/alpha_sampling.hpp"
 #include "analysis/simulation_result.hpp"  // toJsonArray
 #include "model/uncertain_plant.hpp"
 
@@ -22,7 +23,7 @@ constexpr size_t kMaxListedVertices = 64;
 
 struct VertexOutcome {
   double root_bound = kInfinity;  ///< proven bound of α(v) over the whole domain (one box)
-  double lower = 0.0;             ///< best f found on this plant (0: not searched)
+  double lower = 0.0;             ///< best f found on this plant (0: not searched, or nothing above the lower end)
   double upper = kInfinity;       ///< proven bound of max(α(v), the lower end when it was searched)
   std::string settled;            ///< "searched", "root bound below the lower end", "branch and bound"
   std::string stop_reason;
@@ -71,14 +72,30 @@ AlphaResult computeAlphaOverUncertainty(const Arm& arm, const AlphaOptions& opti
                      [&](size_t a, size_t b) { return outcome[a].root_bound > outcome[b].root_bound; });
   }
   const bool with_bounds = certified && std::all_of(bounds.begin(), bounds.end(), [](const auto& b) { return bool(b); });
+  // How many vertices will need a search of their own: those whose root bound is above a quick
+  // lower estimate of the first one (a few samples). The first vertex's time share follows, so
+  // that a payload range whose light end is settled by its root bound leaves the whole budget to
+  // the heavy end.
+  size_t expected_searches = count;
+  if (with_bounds && count > 1) {
+    const AlphaObjective objective(*plants[order[0]].rigid);
+    const SamplingOutcome quick = sampleAlpha(objective, domain, std::min<long>(options.samples, 2000), options.seed,
+                                              options.sampler, 1);
+    evaluations += quick.samples;
+    expected_searches = 1;
+    for (size_t rank = 1; rank < count; ++rank) expected_searches += outcome[order[rank]].root_bound > quick.best.value;
+  }
 
   for (size_t rank = 0; rank < count; ++rank) {
     const size_t v = order[rank];
     VertexOutcome& o = outcome[v];
-    // Time: the first vertex gets half of the budget (it runs every method), the others share
-    // what is left equally.
+    // Time: the first vertex gets its share of the searches expected, the others share what is
+    // left equally.
     const double left = std::max(0.0, options.max_seconds - elapsed());
-    const double share = rank == 0 ? (count == 1 ? left : 0.5 * left) : left / static_cast<double>(count - rank);
+    size_t pending = 0;  // this and the later vertices that the lower end does not settle
+    for (size_t later = rank; later < count; ++later) pending += outcome[order[later]].root_bound > best.value;
+    const double share = rank == 0 ? left / static_cast<double>(expected_searches)
+                                   : left / static_cast<double>(std::max<size_t>(pending, 1));
     if (rank == 0 || !with_bounds) {
       AlphaOptions o_options = per_plant;
       o_options.max_seconds = std::max(share, 1e-3);
@@ -111,7 +128,7 @@ AlphaResult computeAlphaOverUncertainty(const Arm& arm, const AlphaOptions& opti
     const CertifiedOutcome c = certifyAlpha(objective, domain, *bounds[v], best, budget);
     evaluations += c.evaluations + c.boxes;
     o.upper = c.upper;
-    o.lower = c.best.value;
+    o.lower = c.best.value > best.value ? c.best.value : 0.0;  // 0: nothing found above the start
     o.settled = "branch and bound";
     o.stop_reason = c.stop_reason;
     if (c.stop_reason != "gap reached") all_closed = false, budget_reason = c.stop_reason;
@@ -144,7 +161,7 @@ AlphaResult computeAlphaOverUncertainty(const Arm& arm, const AlphaOptions& opti
       nlohmann::json e = vertices[v].toJson();
       e["root_bound"] = std::isfinite(o.root_bound) ? nlohmann::json(o.root_bound) : nlohmann::json();
       e["upper"] = std::isfinite(o.upper) ? nlohmann::json(o.upper) : nlohmann::json();
-      e["lower"] = o.lower;
+      e["lower"] = o.lower > 0.0 ? nlohmann::json(o.lower) : nlohmann::json();
       e["settled"] = o.settled;
       listed.push_back(e);
     }

@@ -49,6 +49,7 @@ CheckResult runCheck(const Arm& arm, const IterativeGains& gains, const CheckOpt
   r.stiffness = arm.drives.stiffness;
   r.condition_stiffness = softestStiffness(arm);  // the worst case of (a) (check.hpp)
   r.uncertainty = arm.uncertainty;
+  if (r.uncertainty.payload) r.uncertainty.payload->at = payloadPosition(arm);  // the default, spelled out
   r.gains = gains;
   resolveAlpha(arm, options, r);
   r.conditions = checkConditions(r.condition_stiffness, gains, r.alpha, options.conditions);
