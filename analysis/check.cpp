@@ -145,7 +145,7 @@ std::string CheckResult::fullReport() const {
   if (!uncertainty.empty()) {
     const nlohmann::json w = worstCaseJson();
     s << "worst case of the uncertain arm: α at payload "
-      << (w["alpha_payload"].is_null() ? std::string("?") : std::to_string(w["alpha_payload"].get<double>())) << " kg, mass scale "
+      << (w["alpha_payload"].is_null() ? std::string("?") : w["alpha_payload"].dump()) << " kg, mass scale "
       << (w["alpha_mass_scale"].is_null() ? std::string("?") : w["alpha_mass_scale"].dump()) << "; springs × "
       << (1.0 - uncertainty.stiffness_tolerance) << ", λ_min(K) = " << condition_stiffness.minCoeff() << "\n";
   }
