@@ -202,7 +202,7 @@ std::string AlphaResult::fullReport() const {
       << d["branch_and_bound"].get<int>() << " branched\n";
     if (worst_case) {
       s << "  worst case: payload " << worst_case->payload_mass << " kg, link mass scale "
-        << vectorText(worst_case->mass_scale) << "; the method lines below are those of the vertex searched first\n";
+        << vectorText(worst_case->mass_scale) << "; the method lines below are from the search of the best vertex searched\n";
     }
   }
   if (details.contains("certified")) {

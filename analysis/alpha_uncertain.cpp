@@ -105,12 +105,12 @@ AlphaResult computeAlphaOverUncertainty(const Arm& arm, const AlphaOptions& opti
       o.upper = r.upper;
       o.settled = "searched";
       o.stop_reason = r.stop_reason;
-      if (rank == 0) {
-        result.details = r.details;  // the methods' own numbers, for the binding-first vertex
+      if (r.certified && r.stop_reason != "gap reached") all_closed = false, budget_reason = r.stop_reason;
+      if (r.lower > best.value || best.q.size() == 0) {
+        best = {r.lower, r.argmax}, best_vertex = v;
+        result.details = r.details;  // the methods' own numbers, from the best vertex searched
         result.domain = r.domain;
       }
-      if (r.certified && r.stop_reason != "gap reached") all_closed = false, budget_reason = r.stop_reason;
-      if (r.lower > best.value || best.q.size() == 0) best = {r.lower, r.argmax}, best_vertex = v;
       upper = std::max(upper, r.upper);
       continue;
     }
