@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/rigid_body_model.hpp"
+#include "model/spatial_chain.hpp"
 
 namespace ejtune {
 
@@ -18,6 +19,7 @@ struct UrdfChainInfo {
   /// <limit effort velocity> per joint: the torque [Nm] and link speed [rad/s] limits; +inf where
   /// a joint gives none (a continuous joint without <limit>, or a value ≤ 0).
   Eigen::VectorXd effort, velocity;
+  std::vector<SpatialJointDescription> joints;   ///< what the chain was built from (rotor masses not merged)
 };
 
 /// Loads a URDF file as a serial chain. `gravity` is g0 [m/s²]. `rotor_mass` (may be empty)
