@@ -10,6 +10,7 @@ packages=(
   libnlopt-dev libnlopt-cxx-dev coinor-libipopt-dev
   libcgal-dev libgmp-dev libmpfr-dev
   liburdfdom-dev liburdfdom-headers-dev
+  libmujoco-dev   # MuJoCo: the independent reference simulator for URDF arms (bench/reference/)
   gnuplot-nox chromium
   python3 python3-numpy python3-scipy python3-yaml hyperfine
 )
