@@ -326,7 +326,7 @@ struct Options {
   Vec ramp_speed;    // empty: no speed limit on the ramp
   Vec torque_limit;  // empty: no saturation
   double duration = kNaN, tol = 1e-3;
-  double rtol = 1e-10, atol = 1e-10, max_step = 1e-2;
+  double rtol = 1e-11, atol = 1e-11, max_step = 1e-2;
   long max_steps = 50000000;
 };
 
@@ -508,7 +508,7 @@ double firstRoot(F&& fn) {
 // A run of the iterative scheme
 // ---------------------------------------------------------------------------------------------
 struct Update {
-  double time, error, ramp;
+  double time, error, ramp, motor_speed;
   Vec q, theta, u, theta_d;
 };
 
@@ -551,7 +551,7 @@ class Simulation {
     auto f = [&](double tt, const double* yy, double* dd) { loop_.derivative(tt, yy, dd); };
     Vec f0(dim), y1(dim), f1(dim);
     f(t, y.data(), f0.data());
-    Vec dem(n), app(n), dem1(n), app1(n);
+    Vec dem(n), app(n), dem1(n), app1(n), demi(n), appi(n), yi(dim);
     loop_.torques(t, y.data(), dem.data(), app.data());
     observePeaks(r, y, dem, app);
     double err_inf = errInf(y);
@@ -592,32 +592,48 @@ class Simulation {
         continue;
       }
       double t1 = lands ? target : t + step;
-      // Velocity trigger (‖θ̇‖₂ < thr once the minimum dwell has passed): where the speed drops
-      // below thr inside the step, it is located on the Hermite interpolant and the step redone to it.
+      // Events inside the step, located on the cubic Hermite interpolant of the step and the step
+      // redone to the first of them: the velocity trigger (‖θ̇‖₂ drops below thr once the minimum
+      // dwell has passed) and a switch of the torque saturation of any joint (the right-hand side
+      // has a kink there; stepping over it would cost the integrator its order).
+      double s_event = 1.0;
+      bool velocity_event = false;
       if (velocity && t1 >= iteration_start + o_.min_dwell - eps && motorSpeed(y1.data()) < o_.threshold) {
-        if (t >= iteration_start + o_.min_dwell - eps && motorSpeed(y.data()) >= o_.threshold) {
-          const double s = firstRoot([&](double frac) {
-            double sum = 0.0;
-            for (int j = 3 * n; j < 4 * n; ++j) {
-              const double v = hermite(y[j], f0[j], y1[j], f1[j], step, frac);
-              sum += v * v;
-            }
-            return std::sqrt(sum) - o_.threshold;
+        velocity_event = true;
+        if (t >= iteration_start + o_.min_dwell - eps && motorSpeed(y.data()) >= o_.threshold)
+          s_event = firstRoot([&](double frac) {
+            interpolate(y, f0, y1, f1, step, frac, yi);
+            return motorSpeed(yi.data()) - o_.threshold;
           });
-          if (s < 1.0 - 1e-12) {
-            const double hs = s * step;
-            const double err2 = dp.step(f, t, y, f0, hs, o_.rtol, o_.atol, y1, f1);
-            if (!(err2 <= 1.0)) {  // a shorter step than an accepted one: not expected, be safe
-              ++r.rejected;
-              h = hs * 0.5;
-              continue;
-            }
-            step = hs;
-            t1 = t + hs;
+      }
+      if (!o_.torque_limit.empty()) {
+        loop_.torques(t1, y1.data(), dem1.data(), app1.data());
+        if (saturationPattern(dem) != saturationPattern(dem1)) {
+          const auto start = saturationPattern(dem);
+          const double s_sat = firstRoot([&](double frac) {
+            interpolate(y, f0, y1, f1, step, frac, yi);
+            loop_.torques(t + frac * step, yi.data(), demi.data(), appi.data());
+            return saturationPattern(demi) != start ? -1.0 : 1.0;
+          });
+          if (s_sat < s_event) {
+            s_event = s_sat;
+            velocity_event = false;  // looked at again from the switch on
           }
         }
-        velocity_fired_ = true;
       }
+      if (s_event < 1.0 - 1e-12 && s_event * step > 1e-12 * std::max(1.0, t)) {
+        const double hs = s_event * step;
+        const double err2 = dp.step(f, t, y, f0, hs, o_.rtol, o_.atol, y1, f1);
+        if (!(err2 <= 1.0)) {  // a shorter step than an accepted one: not expected, be safe
+          ++r.rejected;
+          h = hs * 0.5;
+          continue;
+        }
+        step = hs;
+        t1 = t + hs;
+        lands = true;  // shortened: keep the step size suggestion of the full step
+      }
+      if (velocity_event) velocity_fired_ = true;
       // Accepted step [t, t1].
       ++r.steps;
       r.min_step = std::min(r.min_step, step);
@@ -671,6 +687,7 @@ class Simulation {
         double e2 = 0.0;
         for (int j = 0; j < n; ++j) e2 += (o_.qd[j] - y[j]) * (o_.qd[j] - y[j]);
         u.error = std::sqrt(e2);
+        u.motor_speed = motorSpeed(y.data());
         ctrl_.update(t, y.data(), y.data() + n);
         u.u = ctrl_.feedForward();
         u.theta_d = ctrl_.motorReference();
@@ -704,6 +721,17 @@ class Simulation {
   }
 
  private:
+  /// The state at fraction s of the step [t, t + h] on the cubic Hermite interpolant.
+  void interpolate(const Vec& y0, const Vec& f0, const Vec& y1, const Vec& f1, double h, double s, Vec& out) const {
+    for (size_t i = 0; i < y0.size(); ++i) out[i] = hermite(y0[i], f0[i], y1[i], f1[i], h, s);
+  }
+  /// Which joints demand more than their torque limit.
+  std::vector<bool> saturationPattern(const Vec& demanded) const {
+    std::vector<bool> p(n_, false);
+    if (!o_.torque_limit.empty())
+      for (int j = 0; j < n_; ++j) p[j] = std::abs(demanded[j]) > o_.torque_limit[j];
+    return p;
+  }
   double errInf(const Vec& y) const {
     double e = 0.0;
     for (int j = 0; j < n_; ++j) e = std::max(e, std::abs(y[j] - o_.qd[j]));
@@ -911,7 +939,7 @@ int realMain(int argc, char** argv) {
     const Update& u = r.updates[k];
     out += std::string(k ? ", " : "") + "{\"time\": " + num(u.time) + ", \"q\": " + arr(u.q) + ", \"theta\": " +
            arr(u.theta) + ", \"u\": " + arr(u.u) + ", \"theta_d\": " + arr(u.theta_d) + ", \"error\": " +
-           num(u.error) + ", \"ramp\": " + num(u.ramp) + "}";
+           num(u.error) + ", \"ramp\": " + num(u.ramp) + ", \"motor_speed\": " + num(u.motor_speed) + "}";
   }
   out += "], \"final\": {\"time\": " + num(r.final_time) + ", \"q\": " + arr(r.final_q) + ", \"theta\": " +
          arr(r.final_theta) + ", \"error\": " + num(r.final_error) + "}";
