@@ -150,8 +150,15 @@ tight = ["--rtol", "1e-11", "--atol", "1e-11"]
 peaks = ["peak_torque", "peak_demanded_torque"]
 # Every run names its torque limit: ejtune may default to the URDF's efforts (issue 11).
 free = ["--torque-limit", "1e6"]
-a = run(DRIVER + [iiwa_arm] + gains + free)
 b = run([ejtune, "simulate", iiwa_arm] + gains + free + tight + ["--json"])
+# The reference reads the same gains from a gains file as `tune --out` writes it
+# (tests/cli/lib/mujoco_check.py, the helper for re-simulating tuned gains).
+sys.path.insert(0, f"{src}/tests/cli/lib")
+from mujoco_check import MujocoReference
+gains_file = f"{work}/textbook-gains.yaml"
+yaml.safe_dump({"kp": kp.tolist(), "kd": kd.tolist(), "beta": beta, "trigger": "timer", "period": 1.5,
+                "threshold": 0.001, "min_dwell": 0.5, "ramp": 0.5}, open(gains_file, "w"))
+a = MujocoReference(src, ejtune, iiwa_arm).run(q0, qd, 8.0, gains_file, free)
 compare("iiwa", a, b, 1e-6, 1e-9, 1e-7, peaks)
 # The same move with the motors saturating: joints 2, 4 and 6 need more than these limits. The
 # reference locates every switch of the saturation (a kink of the right-hand side) and restarts
