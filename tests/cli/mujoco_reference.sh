@@ -2,12 +2,14 @@
 # The MuJoCo reference for URDF arms (bench/reference/mujoco_elastic.cpp, driven by
 # bench/reference/mujoco_reference.py) validated, then used to check `ejtune simulate` on the iiwa:
 #   1 the import: MuJoCo's joint order is the URDF chain, the fixed tool joint is fused (seed: 3
-#     moving bodies), the iiwa's joint limits were imported and are zeroed, nothing else is set;
+#     moving bodies), the iiwa's joint limits were imported and are zeroed; a URDF with limits,
+#     damping and friction gives the very same closed loop as the clean one;
 #   2 MuJoCo's M(q), g(q) and c(q, q̇) + g(q) for arms/seed-3r.urdf against the planar closed form
 #     of bench/reference/elastic_arm.py (Lagrangian, explicit Jacobians) at 20 random (q, q̇);
 #   3 closed loop, seed arm through arms/seed-3r-urdf.yaml against the SciPy reference on
-#     arms/seed-3r.yaml ("high", and "medium" with a 1.2 s ramp): per-update error to 1e-6 relative
-#     (two different dynamics codes and integrators: this validates the reference);
+#     arms/seed-3r.yaml ("high", "medium" with a 1.2 s ramp, "high" with spring damping and link
+#     and motor friction): per-update error to 1e-6 relative (two different dynamics codes and
+#     integrators: this validates the reference);
 #   4 the iiwa (arms/iiwa7.yaml) with textbook gains (K_P = K, K_D = 2√(K_P B/β), β = 0.3,
 #     T = 1.5 s, ramp 0.5 s) against `ejtune simulate --json`: same updates, per-update error to
 #     1e-6 relative (+1e-9 rad), final q to 1e-7 rad, the peaks to 1e-3; once more with a torque
@@ -69,6 +71,22 @@ assert imp["limited_joints"] == 7 and imp["zeroed"], imp
 assert imp["max_damping"] == imp["max_frictionloss"] == imp["max_armature"] == imp["max_stiffness"] == 0, imp
 print("  seed: joints %s, bodies %s; iiwa: %d joints, %d limits zeroed"
       % (seed["joints"], [b["name"] for b in seed["bodies"]], len(iiwa["joints"]), imp["limited_joints"]))
+# The seed URDF with joint limits (±0.5 rad: the move below leaves them), damping and friction:
+# MuJoCo imports them, the reference zeroes them, the run is the same to the last bit.
+text = open(f"{src}/arms/seed-3r.urdf").read()
+dirty = text.replace('type="continuous">', 'type="revolute">').replace(
+    '<axis xyz="0 -1 0"/>', '<axis xyz="0 -1 0"/><limit effort="100" lower="-0.5" upper="0.5" velocity="1"/>'
+    '<dynamics damping="3" friction="2"/>')
+assert dirty.count("<dynamics") == 3
+open(f"{work}/dirty-3r.urdf", "w").write(dirty)
+info = run([mj, "--urdf", f"{work}/dirty-3r.urdf", "--info"])["import"]
+assert info["limited_joints"] == 3 and info["max_damping"] == 3 and info["max_frictionloss"] == 2, info
+loop = ["--stiffness", "14210,29800,13500", "--rotor-inertia", "1", "--kp", "600,500,400", "--kd", "200",
+        "--beta", "0.47", "--q0=-pi/2,0,0", "--qd=pi/4,0,pi/2", "--period", "3", "--duration", "6"]
+clean_run = run([mj, "--urdf", f"{src}/arms/seed-3r.urdf"] + loop)
+dirty_run = run([mj, "--urdf", f"{work}/dirty-3r.urdf"] + loop)
+assert clean_run["updates"] == dirty_run["updates"] and clean_run["final"] == dirty_run["final"]
+print("  imported limits, damping 3, friction 2 zeroed: the closed loop is bit-identical")
 
 # 2 -----------------------------------------------------------------------------------------
 print("2 seed arm: MuJoCo's M, g, c + g against the planar closed form (20 random q, q̇)")
@@ -134,6 +152,16 @@ for name, flags, stiffness, duration in (("high", high, None, "12"),
     b = run([sys.executable, f"{src}/bench/reference/elastic_arm.py", f"{src}/arms/seed-3r.yaml"] + flags + kflag +
             ["--duration", duration, "--rtol", "1e-11", "--atol", "1e-11"])
     compare("seed " + name, a, b, 1e-6, 1e-10, 1e-8, ["peak_torque"])
+# Dissipation (SPEC §1): the seed URDF with the drive data of tests/data/damped-3r.yaml.
+damped = f"{work}/damped-3r-urdf.yaml"
+doc = yaml.safe_load(open(f"{src}/arms/seed-3r-urdf.yaml"))
+doc["urdf"] = f"{src}/arms/seed-3r.urdf"
+doc["joints"].update(damping=[30, 20, 10], link_friction=[8, 5, 3], motor_friction=[4, 3, 2])
+yaml.safe_dump(doc, open(damped, "w"))
+a = run(DRIVER + [damped] + high + ["--duration", "9"])
+b = run([sys.executable, f"{src}/bench/reference/elastic_arm.py", f"{src}/tests/data/damped-3r.yaml"] + high +
+        ["--duration", "9", "--rtol", "1e-11", "--atol", "1e-11"])
+compare("seed damped", a, b, 1e-6, 1e-10, 1e-8, ["peak_torque"])
 
 # 4 -----------------------------------------------------------------------------------------
 print("4 iiwa: MuJoCo reference against `ejtune simulate` (textbook gains)")
@@ -200,11 +228,6 @@ else:
 
 # 6 -----------------------------------------------------------------------------------------
 print("6 either trigger (T = 3 s, ‖θ̇‖₂ < 0.05 rad/s after a 0.5 s dwell), seed URDF with dissipation")
-damped = f"{work}/damped-3r-urdf.yaml"
-doc = yaml.safe_load(open(f"{src}/arms/seed-3r-urdf.yaml"))
-doc["urdf"] = f"{src}/arms/seed-3r.urdf"
-doc["joints"].update(damping=[30, 20, 10], link_friction=[8, 5, 3], motor_friction=[4, 3, 2])
-yaml.safe_dump(doc, open(damped, "w"))
 either = high + ["--trigger", "either", "--threshold", "0.05", "--min-dwell", "0.5", "--duration", "12"]
 a = run(DRIVER + [damped] + either)
 b = run([ejtune, "simulate", damped] + either + tight + ["--json"])
