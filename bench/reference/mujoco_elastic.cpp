@@ -7,8 +7,9 @@
 // MuJoCo's own stepping, constraints, contacts, joint limits, passive forces, armature, damping and
 // friction loss are not used: the imported values are zeroed and checked. The elastic drive, the
 // controller, the integrator (an adaptive Dormand–Prince 5(4) written out below, landing exactly on
-// every update instant, ramp end and dwell end, and restarting there) and the bookkeeping of SPEC §2
-// are this file's.
+// every update instant, ramp end and dwell end, and restarting there; the velocity trigger's
+// crossing and every switch of the torque saturation are located on the step's Hermite
+// interpolant and the step redone to them) and the bookkeeping of SPEC §2 are this file's.
 //
 // Model (reduced, SPEC §1), state y = [q, θ, q̇, θ̇]:
 //   M(q) q̈ = −(c + g) − K(q − θ) − F_q q̇ − D(q̇ − θ̇)
@@ -22,10 +23,14 @@
 //          --q0 .. --qd .. --duration S [--period T] [--trigger timer|velocity|either]
 //          [--threshold thr] [--min-dwell s] [--ramp S] [--ramp-speed V..] [--torque-limit L..]
 //          [--damping D..] [--link-friction F..] [--motor-friction F..] [--gravity g] [--tol e]
-//          [--rtol r] [--atol a] [--max-step h]
+//          [--rtol r (1e-11)] [--atol a (1e-11)] [--max-step h (0.01 s)] [--max-steps N]
 //        mujoco_elastic --urdf FILE --info [--gravity g]
 //        mujoco_elastic --urdf FILE --eval "q;q;..." [--eval-qdot "v;v;..."] [--gravity g]
 // Vectors are comma separated, accept `pi` expressions (e.g. -pi/2), one value is broadcast.
+// Defaults as ejtune: trigger timer, T 3 s, thr 1e-3 rad/s, dwell 0.5 s, ramp 0, tol 1e-3 rad,
+// gravity 9.81 along −z, no torque limit. Arm and gains YAML files: bench/reference/mujoco_reference.py.
+// --info: joints in MuJoCo's order, bodies after fusing, what the import set and was zeroed;
+// --eval: M(q), g(q) and c + g at the given configurations and velocities.
 // Output: one JSON object on stdout; diagnostics on stderr. Exit 0 on a result (converged or not,
 // diverged or not), 2 on bad input, 1 on an internal error.
 #include <mujoco/mujoco.h>
