@@ -3,6 +3,7 @@
 #include "model/uncertain_plant.hpp"
 
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -29,9 +30,15 @@ std::string vectorText(const Eigen::VectorXd& v) {
   return s.str() + "]";
 }
 
-// Stage 2's integration budget per simulated second and radian per second of the plant's fastest rate.
+// Stage 2's integration budget per simulated second and radian per second of the plant's fastest
+// rate, and its floor (reasons where they are used, in stage2Options).
 constexpr double kStepsPerRadian = 2.0;
 constexpr double kMinStepsPerSecond = 600.0;
+// Stage 2's integrator tolerances (reason in stage2Options).
+constexpr double kStage2Tolerance = 1e-6;
+// Stage 2's scan horizon rests on stage 1's prediction; without one, this many seconds [s]: the
+// seed arm's slowest strict optimum (low stiffness, relaxed) converges in about 8 s.
+constexpr double kUnpredictedTime = 10.0;
 
 // The fastest natural rate of the plant over the scenarios' starts and targets [rad/s].
 double plantFastestRate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios) {
@@ -101,26 +108,14 @@ nlohmann::json gainsJson(const GainSet& set) {
           {"ramp_speed", set.ramp_speed.size() ? toJsonArray(set.ramp_speed) : nlohmann::json()}};
 }
 
-TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
-                const std::vector<Scenario>& held_out, const TuneOptions& options) {
-  const auto t0 = Clock::now();
-  auto say = [&](const std::string& line) {
-    if (options.progress) std::cerr << "tune: " << line << "\n";
-  };
-  auto finish = [&](TuneResult& r) {
-    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    return r;
-  };
-  TuneResult result;
-  result.mode = options.mode;
-  result.limits = options.limits;
-  const bool strict = options.mode == TuneMode::strict;
-  const Eigen::VectorXd& K = arm.drives.stiffness;
-  // The conditions' K: the softest springs of an uncertain arm, (1 − r_K) K, with α the sup over
-  // the set (computeAlpha): the worst case of every plant (analysis/check.hpp). = K when certain.
-  const Eigen::VectorXd K_conditions = softestStiffness(arm);
+namespace {
 
-  // α: the upper value of the bracket is what the conditions need.
+using Say = std::function<void(const std::string&)>;
+
+// Step 1: the α the conditions use, the upper value of the bracket (computed and certified
+// unless given). False when strict tuning cannot go on (result.reason says why).
+bool alphaStep(const Arm& arm, const TuneOptions& options, TuneResult& result, const Say& say) {
+  const bool strict = options.mode == TuneMode::strict;
   if (options.alpha) {
     result.alpha = *options.alpha;
     say("α = " + std::to_string(result.alpha) + " (given)");
@@ -136,55 +131,53 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
         result.feasible = false;
         result.reason = "α has no certified upper bound (" + result.alpha_result->stop_reason +
                         "), so (a) and (b) cannot be imposed; give --alpha or use --mode relaxed";
-        return finish(result);
+        return false;
       }
       result.alpha = result.alpha_result->lower;
       result.warnings.push_back("α is not certified: the conditions use its lower bound " +
                                 std::to_string(result.alpha));
     }
   }
-
-  if (!std::isfinite(K.minCoeff() / result.alpha) || !(result.alpha > 0.0))
+  if (!std::isfinite(arm.drives.stiffness.minCoeff() / result.alpha) || !(result.alpha > 0.0))
     throw InputError(options.alpha ? "--alpha" : arm.source_file, 0, options.alpha ? "--alpha" : "gravity",
                      "α = " + std::to_string(result.alpha) +
                          ": no gravity torque to learn (give --alpha to tune the loop anyway)");
+  return true;
+}
 
-  // Strict: K alone decides whether any γ, β exist (SPEC §4).
-  const ConditionsResult for_k =
-      checkConditions(K_conditions, {Eigen::VectorXd::Constant(K.size(), 2.0 * result.alpha), K, 0.1}, result.alpha);
+// Step 2: the search box. Strict: K alone decides whether any γ, β exist (SPEC §4), and (b)
+// K_P > α with (d) β < β_max(γ) raise the K_P/β floor. Empty when strict tuning is infeasible.
+std::optional<SearchBounds> searchBox(const Arm& arm, const Eigen::VectorXd& K_conditions, const TuneOptions& options,
+                                      TuneResult& result) {
+  const Eigen::VectorXd& K = arm.drives.stiffness;
   SearchBounds bounds = resolveBounds(options.bounds, K, arm.drives.rotor_inertia);
   if (!options.tune_ramp) bounds.ramp.upper = bounds.ramp.lower;
-  if (strict) {
-    if (!for_k.feasible) {
-      result.feasible = false;
-      result.reason = for_k.why;
-      return finish(result);
-    }
-    // (b) K_P > α and (d) β < β_max(γ) together: K_P/β > α/β_max(γ), with margins.
-    const double floor = result.alpha * (1.0 + options.kp_margin) /
-                         (for_k.beta_max_at_gamma * (1.0 - options.kp_margin));
-    bounds.kp_lower = bounds.kp_lower.cwiseMax(floor);
-    if ((bounds.kp_lower.array() > bounds.kp_upper.array()).any()) {
-      result.feasible = false;
-      result.reason = "(b) and (d) need K_P/β > α/β_max = " + std::to_string(floor) +
-                      ", above the K_P/β range's upper end " + std::to_string(bounds.kp_upper.minCoeff()) +
-                      " (give a wider --kp-range)";
-      return finish(result);
-    }
+  if (options.mode != TuneMode::strict) return bounds;
+  const ConditionsResult for_k =
+      checkConditions(K_conditions, {Eigen::VectorXd::Constant(K.size(), 2.0 * result.alpha), K, 0.1}, result.alpha);
+  if (!for_k.feasible) {
+    result.feasible = false;
+    result.reason = for_k.why;
+    return std::nullopt;
   }
+  const double floor =
+      result.alpha * (1.0 + options.kp_margin) / (for_k.beta_max_at_gamma * (1.0 - options.kp_margin));
+  bounds.kp_lower = bounds.kp_lower.cwiseMax(floor);
+  if ((bounds.kp_lower.array() > bounds.kp_upper.array()).any()) {
+    result.feasible = false;
+    result.reason = "(b) and (d) need K_P/β > α/β_max = " + std::to_string(floor) +
+                    ", above the K_P/β range's upper end " + std::to_string(bounds.kp_upper.minCoeff()) +
+                    " (give a wider --kp-range)";
+    return std::nullopt;
+  }
+  return bounds;
+}
 
-  const ElasticJointPlant plant(arm, options.model);
-  ThreadPool pool(options.threads);
-  say(std::to_string(scenarios.size()) + " tuning scenarios, " + std::to_string(held_out.size()) +
-      " held out, " + std::to_string(pool.size()) + " threads, mode " + toString(options.mode));
-
-  // Stage 1.
-  Surrogate surrogate(plant, scenarios, options.tolerance, options.surrogate,
-                      [&arm](const IterativeGains& gains, const Eigen::VectorXd& q_desired) {
-                        return rhoLocal(arm, gains, q_desired);
-                      });
+// Step 3: stage 1, Ipopt on the surrogate; its point (or the fallback) is stage 2's start.
+Candidate stage1Step(const Arm& arm, const Eigen::VectorXd& K_conditions, const SearchBounds& bounds,
+                     Surrogate& surrogate, const TuneOptions& options, TuneResult& result, const Say& say) {
   Stage1Options s1;
-  s1.strict = strict;
+  s1.strict = options.mode == TuneMode::strict;
   s1.alpha = result.alpha;
   s1.stiffness = K_conditions;
   s1.rotor_inertia = arm.drives.rotor_inertia;
@@ -193,19 +186,21 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   s1.starts = options.stage1_starts;
   s1.max_seconds = options.stage1_seconds;
   s1.progress = options.progress;
-  {
-    const Candidate probe = fallbackCandidate(arm, bounds);
-    surrogate.keepWorst({probe.kp_over_beta, probe.kd, probe.trigger.period, probe.ramp}, kSurrogateScenarios);
-  }
+  const Candidate probe = fallbackCandidate(arm, bounds);
+  surrogate.keepWorst({probe.kp_over_beta, probe.kd, probe.trigger.period, probe.ramp}, kSurrogateScenarios);
   result.stage1 = runStage1(surrogate, s1);
-  Candidate start = withRampSpeed(result.stage1->found ? result.stage1->candidate : fallbackCandidate(arm, bounds),
-                                  options.limits);
+  Candidate start = withRampSpeed(result.stage1->found ? result.stage1->candidate : probe, options.limits);
   start.trigger.kind = options.trigger;
   say("stage 1 (Ipopt): predicted " + std::to_string(result.stage1->predicted_time) + " s with K_P/β " +
       vectorText(start.kp_over_beta) + ", K_D " + vectorText(start.kd) + ", T " +
       std::to_string(start.trigger.period) + " s, ramp " + std::to_string(start.ramp) + " s");
+  return start;
+}
 
-  // Stage 2.
+// Step 4a: what stage 2 simulates with, and its budgets.
+Stage2Options stage2Options(const Arm& arm, const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
+                            const SearchBounds& bounds, const TuneOptions& options, const TuneResult& result,
+                            const Say& say) {
   Stage2Options s2;
   s2.bounds = bounds;
   s2.trigger = options.trigger;
@@ -213,7 +208,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   // Stage 2 ranks candidates; stage 3 (1e-9) has the last word. At 1e-6 a run takes ~0.6 of the
   // steps of 1e-8 (RKF78; iiwa7: 10400 vs 16800 over 10 s) and t_c moves by ~10 ms of 3 s, well
   // inside what the band margin (stage2_band) covers.
-  s2.run.absolute_tolerance = s2.run.relative_tolerance = 1e-6;
+  s2.run.absolute_tolerance = s2.run.relative_tolerance = kStage2Tolerance;
   s2.run.limits = options.limits;
   s2.run.stop_on_limit = options.limits.any();  // a candidate that breaks a limit is out: stop paying for it
   // Long enough for three settle windows of the longest period allowed.
@@ -223,75 +218,74 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   s2.scan_ramps = options.scan_ramps;
   s2.max_cpu_seconds = options.stage2_cpu_seconds;
   s2.global = options.global;
-  s2.predicted_time = result.stage1->found ? result.stage1->predicted_time : 10.0;
+  s2.predicted_time = result.stage1->found ? result.stage1->predicted_time : kUnpredictedTime;
   // A candidate that needs far more steps than a sensible one is stiff or running away. Sensible
   // candidates take 0.3-1 steps per radian of the plant's fastest rate and simulated second (seed
   // arm: 302 rad/s, 100-300 steps/s; iiwa7: 2344 rad/s, 1000-3100 steps/s), so the budget is
   // twice that rate: steps/s are a property of the arm, not a constant. Never below the 600
   // steps/s the seed arm was calibrated with: on a softer arm the motor loop (K_P' up to 4K, the
   // damping K_D/B) sets the pace, not the plant (seed arm at K = 2100, 4500, 1500: 113 rad/s).
-  s2.run.max_steps_per_second = std::max(kMinStepsPerSecond, kStepsPerRadian * plantFastestRate(plant, scenarios));
+  const double fastest = plantFastestRate(plant, scenarios);
+  s2.run.max_steps_per_second = std::max(kMinStepsPerSecond, kStepsPerRadian * fastest);
   s2.run.stop_when_converged = true;  // stage 2 only needs t_c: a run ends once it is decided
   say("stage 2: integration budget " + std::to_string(std::lround(s2.run.max_steps_per_second)) +
-      " steps per simulated second (plant's fastest rate " +
-      std::to_string(std::lround(plantFastestRate(plant, scenarios))) + " rad/s)");
+      " steps per simulated second (plant's fastest rate " + std::to_string(std::lround(fastest)) + " rad/s)");
   s2.alternatives.push_back(withRampSpeed(textbookCandidate(arm, bounds), options.limits));
   s2.alternatives.back().trigger.kind = options.trigger;
   s2.progress = options.progress;
-  if (options.limits.any()) {
-    // Starts within the limits: stage 1 knows no peaks, the textbook loop ignores them.
-    start = stretchToLimits(plant, scenarios, start, bounds, s2.run, pool).candidate;
-    for (Candidate& c : s2.alternatives) {
-      const StretchedStart stretched = stretchToLimits(plant, scenarios, c, bounds, s2.run, pool);
-      say("stage 2: a start stretched " + std::to_string(stretched.rung) + " times to fit the limits (" +
-          (stretched.within ? "within them" : "still " + std::to_string(100.0 * stretched.excess) + " % above") + ")");
-      c = stretched.candidate;
-    }
-  }
-  result.stage2 = runStage2(plant, scenarios, start, s2, pool);
-  const Candidate& best = result.stage2->best;
+  return s2;
+}
 
-  // β, γ: the smallest β for which (b) holds, the best γ for K (analysis/conditions).
-  result.gains = splitGains(best, result.alpha, options.kp_margin);
+// Step 4b: with limits, starts within them — stage 1 knows no peaks, the textbook loop ignores
+// them — by stretching each (tuner/feasible_start.hpp).
+void stretchStarts(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios, const SearchBounds& bounds,
+                   Candidate& start, Stage2Options& s2, ThreadPool& pool, const Say& say) {
+  auto stretch = [&](Candidate& c, const char* which) {
+    const StretchedStart stretched = stretchToLimits(plant, scenarios, c, bounds, s2.run, pool);
+    say(std::string("stage 2: ") + which + " stretched " + std::to_string(stretched.rung) + " times to fit the limits (" +
+        (stretched.within ? "within them" : "still " + std::to_string(100.0 * stretched.excess) + " % above") + ")");
+    c = stretched.candidate;
+  };
+  stretch(start, "stage 1's start");
+  for (Candidate& c : s2.alternatives) stretch(c, "the textbook start");
+}
+
+// Step 5: β, γ from the best loop — the smallest β for which (b) holds, the best γ for K — and
+// what `ejtune check --gamma γ --qd q_d --q0 q_0` prints for them (first scenario).
+void splitAndCheck(const Arm& arm, const Eigen::VectorXd& K_conditions, const std::vector<Scenario>& scenarios,
+                   const TuneOptions& options, TuneResult& result) {
+  result.gains = splitGains(result.stage2->best, result.alpha, options.kp_margin);
   result.gains.gamma = checkConditions(K_conditions, result.gains.gains, result.alpha).gamma;
-  {
-    // What `ejtune check --gamma γ --qd q_d --q0 q_0` prints for the tuned gains (first scenario).
-    CheckOptions check;
-    const bool computed_here = result.alpha_result.has_value();
-    const bool certified = computed_here && result.alpha_result->certified;
-    if (computed_here && !certified)
-      check.alpha_options = options.alpha_options;  // let check compute and judge it, as `ejtune check` does
-    else
-      check.alpha = result.alpha;
-    check.conditions.gamma = result.gains.gamma;
-    check.q_desired = scenarios.front().qd;
-    check.q0 = scenarios.front().q0;
-    check.static_map.tolerance = options.tolerance;
-    result.check = runCheck(arm, result.gains.gains, check);
-    if (certified) {  // α was computed (and certified) here, not given: say so as check would
-      result.check->alpha_source = "computed";
-      result.check->alpha_lower = result.alpha_result->lower;
-      result.check->alpha_upper = result.alpha_result->upper;
-      result.check->alpha_certified = result.alpha_result->certified;
-      result.check->alpha_details = result.alpha_result->toJson();
-    }
+  CheckOptions check;
+  const bool computed_here = result.alpha_result.has_value();
+  const bool certified = computed_here && result.alpha_result->certified;
+  if (computed_here && !certified)
+    check.alpha_options = options.alpha_options;  // let check compute and judge it, as `ejtune check` does
+  else
+    check.alpha = result.alpha;
+  check.conditions.gamma = result.gains.gamma;
+  check.q_desired = scenarios.front().qd;
+  check.q0 = scenarios.front().q0;
+  check.static_map.tolerance = options.tolerance;
+  result.check = runCheck(arm, result.gains.gains, check);
+  if (certified) {  // α was computed (and certified) here, not given: say so as check would
+    result.check->alpha_source = "computed";
+    result.check->alpha_lower = result.alpha_result->lower;
+    result.check->alpha_upper = result.alpha_result->upper;
+    result.check->alpha_certified = result.alpha_result->certified;
+    result.check->alpha_details = result.alpha_result->toJson();
   }
+}
+
+// Step 7: what the verification means — strict: infeasible unless every tuning scenario
+// converges within every limit; warnings for everything a user must not miss.
+void judgeVerification(const TuneOptions& options, TuneResult& result) {
+  const bool strict = options.mode == TuneMode::strict;
   const ConditionsResult& conditions = result.check->conditions;
-  result.predicted = surrogate.predict(result.gains);
-  say("stage 2 (NLopt): worst simulated " +
-      (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
-      " after " + std::to_string(result.stage2->evaluations) + " candidates");
-
-  // Stage 3.
-  VerificationOptions v;
-  v.run.tolerance = options.tolerance;
-  v.run.limits = options.limits;
-  v.run.max_horizon = options.max_horizon;
-  v.progress = options.progress;
-  result.verification = verifyGains(plant, result.gains, scenarios, held_out, v, pool);
-  say(result.verification->briefReport());
-
   const VerificationSummary tuning = result.verification->tuning(), held = result.verification->heldOut();
+  auto count = [](int bad, int of, const std::string& what) {
+    return std::to_string(bad) + " of " + std::to_string(of) + " " + what;
+  };
   if (strict && !conditions.all_hold) {  // cannot happen by construction; never hide it
     result.feasible = false;
     result.reason = "the tuned gains violate the conditions: " + conditions.briefReport();
@@ -310,20 +304,71 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   if (!strict && !conditions.all_hold)
     result.warnings.push_back("relaxed: the sufficient conditions do not hold (" + conditions.briefReport() +
                               "); convergence rests on the simulations alone");
+  const std::string above = "go above an actuator limit (torque, speed or spring torque)";
   if (!tuning.allConverged())
-    result.warnings.push_back(std::to_string(tuning.scenarios - tuning.converged) + " of " +
-                              std::to_string(tuning.scenarios) + " tuning scenarios did not converge");
+    result.warnings.push_back(count(tuning.scenarios - tuning.converged, tuning.scenarios, "tuning scenarios did not converge"));
   if (tuning.within_limits < tuning.scenarios)
-    result.warnings.push_back(std::to_string(tuning.scenarios - tuning.within_limits) + " of " +
-                              std::to_string(tuning.scenarios) +
-                              " tuning scenarios go above an actuator limit (torque, speed or spring torque)");
+    result.warnings.push_back(count(tuning.scenarios - tuning.within_limits, tuning.scenarios, "tuning scenarios " + above));
   if (held.scenarios && !held.allConverged())
-    result.warnings.push_back(std::to_string(held.scenarios - held.converged) + " of " +
-                              std::to_string(held.scenarios) + " held-out scenarios did not converge");
+    result.warnings.push_back(count(held.scenarios - held.converged, held.scenarios, "held-out scenarios did not converge"));
   if (held.scenarios && held.within_limits < held.scenarios)
-    result.warnings.push_back(std::to_string(held.scenarios - held.within_limits) + " of " +
-                              std::to_string(held.scenarios) +
-                              " held-out scenarios go above an actuator limit (torque, speed or spring torque)");
+    result.warnings.push_back(count(held.scenarios - held.within_limits, held.scenarios, "held-out scenarios " + above));
+}
+
+}  // namespace
+
+TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
+                const std::vector<Scenario>& held_out, const TuneOptions& options) {
+  const auto t0 = Clock::now();
+  const Say say = [&](const std::string& line) {
+    if (options.progress) std::cerr << "tune: " << line << "\n";
+  };
+  auto finish = [&](TuneResult& r) {
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  };
+  TuneResult result;
+  result.mode = options.mode;
+  result.limits = options.limits;
+  // The conditions' K: the softest springs of an uncertain arm, (1 − r_K) K, with α the sup over
+  // the set (computeAlpha): the worst case of every plant (analysis/check.hpp). = K when certain.
+  const Eigen::VectorXd K_conditions = softestStiffness(arm);
+
+  if (!alphaStep(arm, options, result, say)) return finish(result);
+  const std::optional<SearchBounds> bounds = searchBox(arm, K_conditions, options, result);
+  if (!bounds) return finish(result);
+
+  const ElasticJointPlant plant(arm, options.model);
+  ThreadPool pool(options.threads);
+  say(std::to_string(scenarios.size()) + " tuning scenarios, " + std::to_string(held_out.size()) +
+      " held out, " + std::to_string(pool.size()) + " threads, mode " + toString(options.mode));
+
+  Surrogate surrogate(plant, scenarios, options.tolerance, options.surrogate,
+                      [&arm](const IterativeGains& gains, const Eigen::VectorXd& q_desired) {
+                        return rhoLocal(arm, gains, q_desired);
+                      });
+  Candidate start = stage1Step(arm, K_conditions, *bounds, surrogate, options, result, say);
+
+  Stage2Options s2 = stage2Options(arm, plant, scenarios, *bounds, options, result, say);
+  if (options.limits.any()) stretchStarts(plant, scenarios, *bounds, start, s2, pool, say);
+  result.stage2 = runStage2(plant, scenarios, start, s2, pool);
+  say("stage 2 (NLopt): worst simulated " +
+      (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
+      " after " + std::to_string(result.stage2->evaluations) + " candidates");
+
+  splitAndCheck(arm, K_conditions, scenarios, options, result);
+  result.predicted = surrogate.predict(result.gains);
+
+  // Step 6: stage 3, the full simulator on the tuning and the held-out scenarios.
+  VerificationOptions v;
+  v.run.tolerance = options.tolerance;
+  v.run.limits = options.limits;
+  v.run.max_horizon = options.max_horizon;
+  v.progress = options.progress;
+  result.verification = verifyGains(plant, result.gains, scenarios, held_out, v, pool);
+  say(result.verification->briefReport());
+
+  judgeVerification(options, result);
   return finish(result);
 }
 

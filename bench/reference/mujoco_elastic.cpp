@@ -564,7 +564,10 @@ class Simulation {
 
     const bool timer = o_.trigger != Trigger::velocity, velocity = o_.trigger != Trigger::timer;
     double iteration_start = 0.0;
-    double next_timer = timer ? o_.period : kInf;
+    // SPEC §2's speed-limited ramp: an iteration whose ramp is stretched past S lasts longer by
+    // as much (the timer and the minimum dwell count from the end of the stretch).
+    double stretch = std::max(0.0, ctrl_.rampLength() - o_.ramp);
+    double next_timer = timer ? o_.period + stretch : kInf;
     const double eps = 1e-12 * std::max(1.0, o_.duration);
     DormandPrince dp(dim);
     double h = std::min({1e-4, o_.max_step, o_.duration});
@@ -578,7 +581,7 @@ class Simulation {
       double target = std::min(o_.duration, next_timer);
       const double ramp_end = ctrl_.rampEnd();
       if (ramp_end > t + eps) target = std::min(target, ramp_end);
-      const double dwell_end = iteration_start + o_.min_dwell;
+      const double dwell_end = iteration_start + stretch + o_.min_dwell;
       if (velocity && dwell_end > t + eps) target = std::min(target, dwell_end);
       double step = std::min({h, o_.max_step, target - t});
       bool lands = step >= target - t - eps;
@@ -603,9 +606,9 @@ class Simulation {
       // has a kink there; stepping over it would cost the integrator its order).
       double s_event = 1.0;
       bool velocity_event = false;
-      if (velocity && t1 >= iteration_start + o_.min_dwell - eps && motorSpeed(y1.data()) < o_.threshold) {
+      if (velocity && t1 >= iteration_start + stretch + o_.min_dwell - eps && motorSpeed(y1.data()) < o_.threshold) {
         velocity_event = true;
-        if (t >= iteration_start + o_.min_dwell - eps && motorSpeed(y.data()) >= o_.threshold)
+        if (t >= iteration_start + stretch + o_.min_dwell - eps && motorSpeed(y.data()) >= o_.threshold)
           s_event = firstRoot([&](double frac) {
             interpolate(y, f0, y1, f1, step, frac, yi);
             return motorSpeed(yi.data()) - o_.threshold;
@@ -699,7 +702,8 @@ class Simulation {
         u.ramp = ctrl_.rampLength();
         r.updates.push_back(std::move(u));
         iteration_start = t;
-        next_timer = timer ? t + o_.period : kInf;
+        stretch = std::max(0.0, ctrl_.rampLength() - o_.ramp);
+        next_timer = timer ? t + o_.period + stretch : kInf;
         // Restart: the control law changed (a jump without a ramp), the FSAL derivative is stale.
         f(t, y.data(), f0.data());
         loop_.torques(t, y.data(), dem.data(), app.data());

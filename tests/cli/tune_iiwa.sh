@@ -14,13 +14,15 @@
 #     T = 1 s, ramp 0.5 s) on the same scenarios: stage 2 scans that loop, so it can lose to it
 #     only by what its band margin and integrator tolerance move (2 % here).
 # The bench/reference SciPy simulator is planar-only, hence the tighter re-simulation.
-# Stage 2's CPU budget is cut (--time-budget) to keep the test short.
+# Stage 2's CPU budget is cut (--time-budget) to keep the test short. Everything here runs with
+# --no-limits: this is the unconstrained tuner; tune_iiwa_limits.sh checks it within the arm's
+# published limits, against the MuJoCo reference.
 set -euo pipefail
 ejtune="$1"; src="$2"
 arm="$src/arms/iiwa7.yaml"
 work="$(mktemp -d "${TMPDIR:-/tmp}/tune_iiwa.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
-common=(--random 3 --seed 5 --holdout 2 --time-budget 12 --quiet)
+common=(--random 3 --seed 5 --holdout 2 --time-budget 12 --quiet --no-limits)
 
 "$ejtune" alpha "$arm" --json > "$work/alpha.json" 2> /dev/null
 
@@ -36,7 +38,7 @@ set -e
 for mode in strict relaxed; do
   "$ejtune" tune "$arm" --mode $mode "${common[@]}" --json --out "$work/$mode" > "$work/$mode.json" 2> "$work/$mode.err" \
     || { echo "FAIL: $mode tune exited $?"; tail -5 "$work/$mode.err"; exit 1; }
-  "$ejtune" verify "$arm" --gains "$work/$mode/gains.yaml" --scenarios "$work/$mode/scenarios.yaml" --json \
+  "$ejtune" verify "$arm" --gains "$work/$mode/gains.yaml" --scenarios "$work/$mode/scenarios.yaml" --json --no-limits \
     > "$work/$mode.verify.json" 2> /dev/null || { echo "FAIL: verify rejected the $mode gains"; exit 1; }
 done
 
@@ -64,7 +66,7 @@ assert K.min() > 2 * alpha["upper"], "the iiwa's own K should allow strict tunin
 
 def simulate(gains_file, s, duration, extra=()):
     out = subprocess.run([ejtune, "simulate", arm, "--gains", gains_file, f"--q0={vec(s['q0'])}",
-                          f"--qd={vec(s['qd'])}", "--duration", repr(duration), "--json", *extra],
+                          f"--qd={vec(s['qd'])}", "--duration", repr(duration), "--json", "--no-limits", *extra],
                          check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
@@ -75,7 +77,7 @@ def hand_set(s, duration):
     kp, kd = beta * K, 2 * np.sqrt(K * B)
     out = subprocess.run([ejtune, "simulate", arm, "--kp", vec(kp), "--kd", vec(kd), "--beta", repr(beta),
                           "--period", "1", "--ramp", "0.5", f"--q0={vec(s['q0'])}", f"--qd={vec(s['qd'])}",
-                          "--duration", repr(duration), "--json"], check=True, capture_output=True, text=True).stdout
+                          "--duration", repr(duration), "--json", "--no-limits"], check=True, capture_output=True, text=True).stdout
     return json.loads(out)
 
 for mode in ("strict", "relaxed"):

@@ -45,6 +45,6 @@ held = [e for e in tune["verification"]["per_scenario"] if e["held_out"]]
 assert held and all(e["converged"] for e in held)
 assert all("within_torque_limit" in e for e in held)
 over = sum(not e["within_torque_limit"] for e in held)
-assert (over > 0) == any("held-out scenarios command more torque" in w for w in tune["warnings"])
+assert (over > 0) == any("held-out scenarios go above an actuator limit" in w for w in tune["warnings"])
 print("tune_torque_limit: ok")
 PY
