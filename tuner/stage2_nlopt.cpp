@@ -24,6 +24,14 @@ constexpr double kScanCutoff = 2.0;  // the scan's cut-off: twice the best worst
 // the motor reference moves at the limit itself, so the link, which lags and overshoots it a
 // little, may cross it; below a quarter the first move takes 6 t_min, slower than any start.
 constexpr Range kRampSpeedScale{0.25, 1.0};
+// The scan's ramps [s]: a step, then lengths that span the elastic periods of the arms seen
+// (seed: 0.2-0.6 s, iiwa7: 0.1-0.3 s) up to the longest move worth waiting for.
+constexpr double kScanRamps[] = {0.0, 0.3, 0.6, 1.0, 1.5, 2.0, 3.0};
+// Two scanned points are one basin when their periods differ by less than e^0.25 (28 %) and
+// their ramps by less than 0.25 s: closer than that, Subplex's first steps (0.15 in ln T, 0.3 s)
+// reach one from the other.
+constexpr double kBasinLogPeriod = 0.25;
+constexpr double kBasinRamp = 0.25;
 
 // CPU time of the whole process (every thread) [s].
 double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
@@ -297,6 +305,115 @@ nlohmann::json Stage2Result::toJson() const {
   return j;
 }
 
+namespace {
+
+// The T × S scan's candidates, row by row. Row 0 holds each gain set (stage 1's, then the
+// alternatives) at its own T and S; row r > 0 one period with every ramp, for every gain set.
+struct ScanGrid {
+  std::vector<Candidate> families;
+  std::vector<std::vector<Candidate>> rows;
+  std::vector<std::vector<std::size_t>> row_families;  // which gain set each candidate of a row varies
+};
+
+ScanGrid scanGrid(const Candidate& start, const Encoding& encoding, const Stage2Options& options, std::size_t scenarios) {
+  ScanGrid g;
+  g.families.push_back(start);
+  for (const Candidate& alternative : options.alternatives)
+    g.families.push_back(encoding.decode(encoding.encode(alternative).data(), alternative));  // into the box
+  g.rows.push_back(g.families);
+  g.row_families.emplace_back();
+  for (std::size_t f = 0; f < g.families.size(); ++f) g.row_families[0].push_back(f);
+  std::vector<double> periods{start.trigger.period}, ramps{start.ramp};
+  const Range& T = options.bounds.period;
+  // At most ~scan_runs simulations per gain set: with many scenarios the grid thins out evenly.
+  int scan_periods = options.scan_periods, scan_ramps = options.scan_ramps;
+  const double runs = static_cast<double>(scan_periods) * scan_ramps * scenarios;
+  if (runs > options.scan_runs) {
+    const double f = std::sqrt(options.scan_runs / runs);
+    scan_periods = std::max(3, static_cast<int>(std::lround(scan_periods * f)));
+    scan_ramps = std::max(2, static_cast<int>(std::lround(scan_ramps * f)));
+  }
+  if (options.trigger != UpdateTrigger::Kind::velocity)
+    for (int k = 0; k < scan_periods && T.upper > T.lower; ++k)
+      periods.push_back(T.lower * std::pow(T.upper / T.lower, k / std::max(1.0, scan_periods - 1.0)));
+  if (options.bounds.ramp.upper > options.bounds.ramp.lower) {
+    int taken = 0;
+    for (double s : kScanRamps)
+      if (options.bounds.ramp.contains(s) && taken++ < scan_ramps) ramps.push_back(s);
+  }
+  for (double period : periods) {
+    std::vector<Candidate> row;
+    std::vector<std::size_t> of;
+    for (std::size_t f = 0; f < g.families.size(); ++f)
+      for (double ramp : ramps) {
+        Candidate c = g.families[f];
+        c.trigger.period = period;
+        c.ramp = ramp;
+        if (period != g.families[f].trigger.period || ramp != g.families[f].ramp) row.push_back(c), of.push_back(f);
+      }
+    if (!row.empty()) g.rows.push_back(std::move(row)), g.row_families.push_back(std::move(of));
+  }
+  return g;
+}
+
+// The scanned candidates with their scores, in scan order.
+struct ScanResult {
+  std::vector<Candidate> grid;
+  std::vector<std::size_t> family_of;  // which gain set each scanned candidate varies
+  std::vector<Stage2Score> scores;
+};
+
+// The scan only ranks: what matters is the order of the candidates that come near the best.
+// So it goes row by row, and a run whose t_c would be later than kScanCutoff × the best
+// converged worst case so far + 1 s ends there (converge_by: the candidates that beat the
+// cut-off are simulated exactly as without it). Rows are whole batches, so the result does not
+// depend on the thread count. CPU guard: the scan may take scan_cpu_share of the stage's
+// budget; past it no run starts, and the candidates not finished are dropped (a row of long,
+// torque-limited runs could otherwise eat the drivers' share too).
+ScanResult runScan(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios, const ScanGrid& g,
+                   const Stage2Options& options, double horizon, ThreadPool& pool) {
+  ScanResult scan;
+  const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
+  RunSettings scan_run = options.run;
+  bool complete = true;
+  for (std::size_t r = 0; r < g.rows.size() && complete; ++r) {
+    double best = kInf;
+    for (const Stage2Score& score : scan.scores)
+      if (score.converged && score.within_limit) best = std::min(best, score.value);
+    scan_run.converge_by = std::isfinite(best) ? kScanCutoff * best + 1.0 : kInf;
+    // Row 0 (the starts) always runs whole; a later row stops at the deadline, the candidates
+    // it did not finish are dropped.
+    const std::vector<Stage2Score> scores =
+        scoreCandidates(plant, scenarios, g.rows[r], scan_run, horizon, pool, r == 0 ? kInf : scan_cpu_deadline);
+    for (std::size_t k = 0; k < scores.size() && (complete = scores[k].complete); ++k) {
+      scan.scores.push_back(scores[k]);
+      scan.grid.push_back(g.rows[r][k]);
+      scan.family_of.push_back(g.row_families[r][k]);
+    }
+    complete = complete && processCpuSeconds() <= scan_cpu_deadline;
+  }
+  return scan;
+}
+
+// Starts for the local searches: the scan's ranking, one per (T, ramp) basin (indices into the
+// scan, best first).
+std::vector<std::size_t> basinStarts(const ScanResult& scan, const std::vector<std::size_t>& order,
+                                     const Stage2Options& options) {
+  std::vector<std::size_t> basins;
+  for (std::size_t k : order) {
+    bool near = false;
+    for (std::size_t j : basins)
+      near = near || (scan.family_of[k] == scan.family_of[j] &&
+                      std::abs(std::log(scan.grid[k].trigger.period / scan.grid[j].trigger.period)) < kBasinLogPeriod &&
+                      std::abs(scan.grid[k].ramp - scan.grid[j].ramp) < kBasinRamp);
+    if (!near && scan.scores[k].value < 10.0 * options.run.max_horizon) basins.push_back(k);
+  }
+  if (basins.empty()) basins.push_back(order.front());
+  return basins;
+}
+
+}  // namespace
+
 Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
                        const Candidate& start_candidate, const Stage2Options& options, ThreadPool& pool) {
   const auto t0 = Clock::now();
@@ -307,118 +424,36 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   Stage2Result result;
   const Candidate start = encoding.decode(encoding.encode(start_candidate).data(), start_candidate);
 
-  // The T × S scan of every gain set (stage 1's, then the alternatives), all at one horizon long
-  // enough for the prediction to show. Row 0 holds each gain set at its own T and S; row r > 0
-  // one period with every ramp, for every gain set.
-  std::vector<Candidate> families{start};
-  for (const Candidate& alternative : options.alternatives)
-    families.push_back(encoding.decode(encoding.encode(alternative).data(), alternative));  // into the box
-  std::vector<std::vector<Candidate>> rows{families};
-  std::vector<std::vector<std::size_t>> row_families(1);  // which gain set each candidate of a row varies
-  for (std::size_t f = 0; f < families.size(); ++f) row_families[0].push_back(f);
-  {
-    std::vector<double> periods{start.trigger.period}, ramps{start.ramp};
-    const Range& T = options.bounds.period;
-    // At most ~scan_runs simulations per gain set: with many scenarios the grid thins out evenly.
-    int scan_periods = options.scan_periods, scan_ramps = options.scan_ramps;
-    const double runs = static_cast<double>(scan_periods) * scan_ramps * scenarios.size();
-    if (runs > options.scan_runs) {
-      const double f = std::sqrt(options.scan_runs / runs);
-      scan_periods = std::max(3, static_cast<int>(std::lround(scan_periods * f)));
-      scan_ramps = std::max(2, static_cast<int>(std::lround(scan_ramps * f)));
-    }
-    if (options.trigger != UpdateTrigger::Kind::velocity)
-      for (int k = 0; k < scan_periods && T.upper > T.lower; ++k)
-        periods.push_back(T.lower * std::pow(T.upper / T.lower, k / std::max(1.0, scan_periods - 1.0)));
-    if (options.bounds.ramp.upper > options.bounds.ramp.lower) {
-      int taken = 0;
-      for (double s : {0.0, 0.3, 0.6, 1.0, 1.5, 2.0, 3.0})
-        if (options.bounds.ramp.contains(s) && taken++ < scan_ramps) ramps.push_back(s);
-    }
-    for (double period : periods) {
-      std::vector<Candidate> row;
-      std::vector<std::size_t> of;
-      for (std::size_t f = 0; f < families.size(); ++f)
-        for (double ramp : ramps) {
-          Candidate c = families[f];
-          c.trigger.period = period;
-          c.ramp = ramp;
-          if (period != families[f].trigger.period || ramp != families[f].ramp) row.push_back(c), of.push_back(f);
-        }
-      if (!row.empty()) rows.push_back(std::move(row)), row_families.push_back(std::move(of));
-    }
-  }
+  // Step 1: the T × S scan of every gain set, all at one horizon long enough for the prediction to show.
+  const ScanGrid grid_rows = scanGrid(start, encoding, options, scenarios.size());
   const double longest_window = settleWindow(
       [&] { UpdateTrigger t = start.trigger; t.period = options.bounds.period.upper; return t; }(), true);
   const double scan_horizon =
       std::clamp(2.5 * options.predicted_time + longest_window, std::min(15.0, options.run.max_horizon),
                  options.run.max_horizon);
-  // The scan only ranks: what matters is the order of the candidates that come near the best.
-  // So it goes row by row, and a run whose t_c would be later than kScanCutoff × the best
-  // converged worst case so far + 1 s ends there (converge_by: the candidates that beat the
-  // cut-off are simulated exactly as without it). Rows are whole batches, so the result does not
-  // depend on the thread count. CPU guard: the scan may take scan_cpu_share of the stage's
-  // budget; past it no run starts, and the candidates not finished are dropped (a row of long,
-  // torque-limited runs could otherwise eat the drivers' share too).
-  std::vector<Candidate> grid;
-  std::vector<std::size_t> family_of;  // which gain set each scanned candidate varies
-  std::vector<Stage2Score> scanned;
-  {
-    const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
-    RunSettings scan_run = options.run;
-    bool complete = true;
-    for (std::size_t r = 0; r < rows.size() && complete; ++r) {
-      double best = kInf;
-      for (const Stage2Score& score : scanned)
-        if (score.converged && score.within_limit) best = std::min(best, score.value);
-      scan_run.converge_by = std::isfinite(best) ? kScanCutoff * best + 1.0 : kInf;
-      // Row 0 (the starts) always runs whole; a later row stops at the deadline, the candidates
-      // it did not finish are dropped.
-      const std::vector<Stage2Score> scores =
-          scoreCandidates(plant, scenarios, rows[r], scan_run, scan_horizon, pool, r == 0 ? kInf : scan_cpu_deadline);
-      for (std::size_t k = 0; k < scores.size() && (complete = scores[k].complete); ++k) {
-        scanned.push_back(scores[k]);
-        grid.push_back(rows[r][k]);
-        family_of.push_back(row_families[r][k]);
-      }
-      complete = complete && processCpuSeconds() <= scan_cpu_deadline;
-    }
-  }
+  const ScanResult scan = runScan(plant, scenarios, grid_rows, options, scan_horizon, pool);
+  const std::vector<Candidate>& grid = scan.grid;
+  const std::vector<Stage2Score>& scanned = scan.scores;
   result.scanned = static_cast<long>(grid.size());
   result.start_score = scanned.front();
-  for (std::size_t f = 1; f < families.size() && f < scanned.size(); ++f) result.alternative_scores.push_back(scanned[f]);
+  for (std::size_t f = 1; f < grid_rows.families.size() && f < scanned.size(); ++f)
+    result.alternative_scores.push_back(scanned[f]);
+
+  // Step 2: the drivers' starts.
   std::vector<std::size_t> order(grid.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return scanned[a].value < scanned[b].value; });
   const std::size_t first = order.front();
   std::size_t second = order.size() > 1 ? order[1] : first;
   for (std::size_t k : order)  // the best of another T basin
-    if (std::abs(std::log(grid[k].trigger.period / grid[first].trigger.period)) > 0.25) {
+    if (std::abs(std::log(grid[k].trigger.period / grid[first].trigger.period)) > kBasinLogPeriod) {
       second = k;
       break;
     }
   const bool misled = !scanned[first].converged;
-  std::mutex progress_mutex;
-  auto make = [&](const char* name, std::size_t from) {
-    Driver d{plant, scenarios, options, encoding, grid[from], pool, deadline, cpu_deadline, progress_mutex, {}, kInf, {}, {}, 0};
-    d.report.algorithm = name;
-    d.best = scanned[from].value;
-    d.best_z = encoding.encode(grid[from]);
-    d.best_score = scanned[from];
-    return d;
-  };
-  // Starts for the local searches: the scan's ranking, one per (T, ramp) basin, dealt
-  // alternately to A and B, so that budget left after a search settles goes to the next basin.
-  std::vector<std::size_t> basins;
-  for (std::size_t k : order) {
-    bool near = false;
-    for (std::size_t j : basins)
-      near = near || (family_of[k] == family_of[j] &&
-                      std::abs(std::log(grid[k].trigger.period / grid[j].trigger.period)) < 0.25 &&
-                      std::abs(grid[k].ramp - grid[j].ramp) < 0.25);
-    if (!near && scanned[k].value < 10.0 * options.run.max_horizon) basins.push_back(k);
-  }
-  if (basins.empty()) basins.push_back(first);
+  // Basins dealt alternately to A and B, so that budget left after a search settles goes to the
+  // next basin.
+  const std::vector<std::size_t> basins = basinStarts(scan, order, options);
   std::vector<std::size_t> starts_a, starts_b;
   for (std::size_t k = 0; k < basins.size(); ++k) (k % 2 == 0 ? starts_a : starts_b).push_back(basins[k]);
   // B goes global where the surrogate misleads, and where the scan found a single basin (a
@@ -436,6 +471,16 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
               << (misled ? "; no point converges everywhere: the surrogate misleads" : "")
               << (result.global_used ? "; driver B searches globally" : "") << "\n";
 
+  // Step 3: the two drivers, side by side.
+  std::mutex progress_mutex;
+  auto make = [&](const char* name, std::size_t from) {
+    Driver d{plant, scenarios, options, encoding, grid[from], pool, deadline, cpu_deadline, progress_mutex, {}, kInf, {}, {}, 0};
+    d.report.algorithm = name;
+    d.best = scanned[from].value;
+    d.best_z = encoding.encode(grid[from]);
+    d.best_score = scanned[from];
+    return d;
+  };
   Driver a = make("A: subplex", starts_a.front());
   Driver b = make(result.global_used ? "B: crs2+subplex" : "B: subplex", result.global_used ? first : starts_b.front());
   // Breadth before depth: a Subplex search gets within ~1 % of where it ends in its first ~100

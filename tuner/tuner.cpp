@@ -237,17 +237,22 @@ Stage2Options stage2Options(const Arm& arm, const ElasticJointPlant& plant, cons
 }
 
 // Step 4b: with limits, starts within them — stage 1 knows no peaks, the textbook loop ignores
-// them — by stretching each (tuner/feasible_start.hpp).
+// them — by stretching each (tuner/feasible_start.hpp). The stretched ones join the scan beside
+// the originals: the scan varies T and S over the same gains anyway, and a start that breaks a
+// limit at its own T and S may still lead to the best basin (seed arm, medium K, torque limit
+// 1571, 439, 1047: 4.60 s from both, 5.34 s from the stretched start alone).
 void stretchStarts(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios, const SearchBounds& bounds,
-                   Candidate& start, Stage2Options& s2, ThreadPool& pool, const Say& say) {
-  auto stretch = [&](Candidate& c, const char* which) {
-    const StretchedStart stretched = stretchToLimits(plant, scenarios, c, bounds, s2.run, pool);
-    say(std::string("stage 2: ") + which + " stretched " + std::to_string(stretched.rung) + " times to fit the limits (" +
+                   const Candidate& start, Stage2Options& s2, ThreadPool& pool, const Say& say) {
+  std::vector<Candidate> starts{start};
+  starts.insert(starts.end(), s2.alternatives.begin(), s2.alternatives.end());
+  const char* names[] = {"stage 1's start", "the textbook start"};
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    const StretchedStart stretched = stretchToLimits(plant, scenarios, starts[k], bounds, s2.run, pool);
+    say(std::string("stage 2: ") + names[std::min<std::size_t>(k, 1)] + " stretched " + std::to_string(stretched.rung) +
+        " times to fit the limits (" +
         (stretched.within ? "within them" : "still " + std::to_string(100.0 * stretched.excess) + " % above") + ")");
-    c = stretched.candidate;
-  };
-  stretch(start, "stage 1's start");
-  for (Candidate& c : s2.alternatives) stretch(c, "the textbook start");
+    if (stretched.rung > 0) s2.alternatives.push_back(stretched.candidate);
+  }
 }
 
 // Step 5: β, γ from the best loop — the smallest β for which (b) holds, the best γ for K — and
