@@ -135,14 +135,15 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
     if (nz) controller.integratorDerivative(t, s.data(), s.data() + 4 * n, ds.data() + 4 * n);
   };
 
-  auto stepper = odeint::make_controlled(options.absolute_tolerance, options.relative_tolerance,
-                                         odeint::runge_kutta_fehlberg78<State>());
+  const OdeSystem ode_system = system;
+  const auto stepper = makeStepper(options.integrator, options.absolute_tolerance, options.relative_tolerance);
   Observer observer(plant, q_desired, options, result);
 
   double t = 0.0;
   controller.start(t, x.data());
   control(t, x.data());
   observer.observe(t, x, demanded.data(), applied.data());
+  stepper->restart(ode_system, x, t);
 
   const bool learns = controller.learns();
   const UpdateTrigger& trigger = options.trigger;
@@ -171,7 +172,7 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
     const bool clipped = step < dt;
     last_good = x;
     const double t_last_good = t;
-    if (stepper.try_step(system, x, t, step) == odeint::fail) {
+    if (!stepper->tryStep(ode_system, x, t, step)) {
       ++result.rejected_steps;
       dt = step;
       if (dt < 1e-14 * std::max(1.0, t)) observer.fail(t, "step size underflow");
@@ -226,6 +227,7 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
       next_timer = trigger.hasTimer() ? t + trigger.period + stretch : inf;
       control(t, x.data());  // the control jumps here: count its peak, show it in the series
       if (!observer.observe(t, x, demanded.data(), applied.data())) break;
+      stepper->restart(ode_system, x, t);
     }
   }
 

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "analysis/controller.hpp"
+#include "analysis/integrator.hpp"
 #include "analysis/simulation_result.hpp"
 #include "analysis/update_trigger.hpp"
 #include "model/elastic_plant.hpp"
@@ -21,6 +22,9 @@ struct SimulationOptions {
   double absolute_tolerance = 1e-9;  ///< integrator, per state component (final q good to ~1e-10 rad on the seed runs)
   double relative_tolerance = 1e-9;  ///< integrator
   double max_step = 0.05;       ///< largest integration step [s]
+  /// The stepper (analysis/integrator.hpp). rkf78 is right for every arm; dop853 reaches the same
+  /// update errors with fewer evaluations where elastic modes bound the step (README "simulate").
+  Integrator integrator = Integrator::rkf78;
   Eigen::VectorXd torque_limit; ///< |u_j| ≤ L_j when not empty (the motor saturates)
   /// Reported, not enforced (SPEC §2 "Actuator limits"): the run measures its peaks against them.
   Eigen::VectorXd speed_limit;          ///< |q̇_j| ≤ V_j [rad/s] when not empty

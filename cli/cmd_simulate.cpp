@@ -19,7 +19,7 @@ struct SimulateFlags {
   GainFlags gains;
   RunFlags run;
   OutputFlags output;
-  std::string rtol, atol;
+  std::string rtol, atol, integrator;
 };
 
 std::unique_ptr<Controller> makeController(const std::string& kind, const GainSet& set,
@@ -50,6 +50,12 @@ int run(const SimulateFlags& f) {
   if (!(options.relative_tolerance > 0)) throw InputError("--rtol", 0, "--rtol", "must be positive");
   if (!(options.absolute_tolerance > 0)) throw InputError("--atol", 0, "--atol", "must be positive");
   applyLimits(resolveLimits(f.run.limits, arm), options);
+  if (!f.integrator.empty()) {
+    const auto integrator = parseIntegrator(f.integrator);
+    if (!integrator)
+      throw InputError("--integrator", 0, "--integrator", "must be rkf78 or dop853, not '" + f.integrator + "'");
+    options.integrator = *integrator;
+  }
   const Eigen::VectorXd ki = f.run.ki.empty() ? Eigen::VectorXd(0.5 * set.gains.kp / set.gains.beta)
                                               : parseVectorFlag(f.run.ki, n, "--ki");
   if ((ki.array() < 0).any()) throw InputError("--ki", 0, "--ki", "K_I must be non-negative");
@@ -80,6 +86,8 @@ const Registrar registrar({30, [](CLI::App& app) -> std::function<int()> {
   addRunFlags(sub, flags->run);
   sub->add_option("--rtol", flags->rtol, "integrator relative tolerance (default 1e-9)");
   sub->add_option("--atol", flags->atol, "integrator absolute tolerance (default 1e-9)");
+  sub->add_option("--integrator", flags->integrator,
+                  "rkf78 (default) or dop853 (fewer evaluations on stiff arms, README \"simulate\")");
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});
