@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
+#include <sys/wait.h>
 
 #include "analysis/dop853_stepper.hpp"
 #include "analysis/integrator.hpp"
@@ -199,6 +202,57 @@ TEST(Dop853, KeepsTheTorqueLimitedSeedRunOfRkf78) {
   EXPECT_TRUE(dop853.torque_limited);
   EXPECT_LT(worstUpdateDifference(dop853, reference), 1e-7);
   EXPECT_LT(worstUpdateDifference(rkf78, reference), 1e-7);
+}
+
+// The run's bookkeeping is the simulator's, whatever the stepper: early ends keep t_c, the step
+// budget and divergence are results (as tests/simulator_updates_test.cpp checks for rkf78).
+TEST(Dop853, KeepsTheSimulatorsEarlyEndsBudgetAndDivergence) {
+  const Arm arm = makePlanarArm("seed", {{1.0, 10.0, 0.5, 0.0, 10.0 / 12}, {1.0, 7.5, 0.5, 0.0, 7.5 / 12},
+                                         {1.0, 5.0, 0.5, 0.0, 5.0 / 12}},
+                                9.81, Eigen::Vector3d(14210, 29800, 13500), Eigen::Vector3d::Ones());
+  const ElasticJointPlant plant(arm, DriveModel::reduced);
+  const Eigen::Vector3d q0(-M_PI / 2, 0, 0), qd(M_PI / 4, 0, M_PI / 2);
+  auto run = [&](SimulationOptions options, const IterativeGains& gains) {
+    IterativeController controller(gains, qd);
+    options.trigger.period = 3.0;
+    options.integrator = Integrator::dop853;
+    return simulate(plant, controller, plant.restingState(q0), qd, options);
+  };
+  const IterativeGains high{Eigen::Vector3d(600, 500, 400), Eigen::Vector3d::Constant(200), 0.47};
+  SimulationOptions options;
+  options.duration = 40.0;
+  const SimulationResult full = run(options, high);
+  ASSERT_TRUE(full.converged);
+  options.stop_when_converged = true;
+  const SimulationResult stopped = run(options, high);
+  ASSERT_TRUE(stopped.converged);
+  EXPECT_DOUBLE_EQ(*stopped.convergence_time, *full.convergence_time);
+  EXPECT_GE(stopped.final_time, *full.convergence_time + 6.0 - 1e-9);
+  EXPECT_LE(stopped.final_time, *full.convergence_time + 6.0 + options.max_step);
+
+  SimulationOptions budget;
+  budget.max_steps = 100;
+  const SimulationResult short_of_steps = run(budget, high);
+  EXPECT_EQ(short_of_steps.steps, 100);
+  EXPECT_FALSE(short_of_steps.stop_reason.empty());
+  EXPECT_FALSE(short_of_steps.diverged);
+
+  SimulationOptions five_seconds;
+  five_seconds.duration = 5.0;
+  const SimulationResult absurd = run(five_seconds, {Eigen::Vector3d::Constant(1e9), Eigen::Vector3d::Zero(), 1e-6});
+  EXPECT_TRUE(absurd.diverged);
+  ASSERT_TRUE(absurd.divergence_time.has_value());
+  EXPECT_LT(*absurd.divergence_time, 5.0);
+}
+
+TEST(Integrators, AreSelectedOnTheCommandLine) {
+  const std::string base = std::string(EJTUNE_BINARY) + " simulate " EJTUNE_SOURCE_DIR
+                           "/arms/seed-3r.yaml --kp 600,500,400 --kd 200 --beta 0.47 --q0=-pi/2,0,0"
+                           " --qd=pi/4,0,pi/2 --duration 1 --json > /dev/null 2>&1";
+  EXPECT_EQ(std::system((base + " --integrator dop853").c_str()), 0);
+  const int bad = std::system((base + " --integrator rk4").c_str());
+  ASSERT_TRUE(WIFEXITED(bad));
+  EXPECT_EQ(WEXITSTATUS(bad), 2);
 }
 
 TEST(Integrators, AreNamed) {
