@@ -4,7 +4,8 @@
 // 12-s run (SPEC §7), which is accuracy-bound, to show no regression there.
 //
 // iiwa run (the tune scenario style): from rest at q = 0 to q_d = (0.3, 0.8, −0.4, −1.2, 0.5, 0.9,
-// −0.2), K_P = K, K_D = 2√(K_P B), β = 0.3, timer T = 1.5 s, ramp 0.5 s, reduced model.
+// −0.2), K_P = K, K_D = 2√(K_P B), β = 0.3, timer T = 1.5 s, ramp 0.5 s, reduced model, no
+// actuator limit (iiwaSaturated: the URDF's torque limits).
 //
 // Counters per run: steps, rejected (attempts the error control threw away), evaluations (of the
 // closed-loop right-hand side, including dop853's Jacobian at each restart), and the largest
@@ -60,6 +61,7 @@ struct Scenario {
   IterativeGains gains;
   Eigen::VectorXd q0, qd;
   double ramp, period, duration;
+  Eigen::VectorXd torque_limit = {};  ///< empty: no saturation
 };
 
 struct Run {
@@ -75,6 +77,7 @@ Run simulateScenario(const Scenario& s, Integrator integrator, double tolerance)
   options.trigger.period = s.period;
   options.integrator = integrator;
   options.absolute_tolerance = options.relative_tolerance = tolerance;
+  options.torque_limit = s.torque_limit;
   Run run{simulate(*s.plant, controller, s.plant->restingState(s.q0), s.qd, options), 0};
   run.evaluations = controller.calls - 1 - run.result.steps - static_cast<long>(run.result.updates.size());
   return run;
@@ -88,6 +91,19 @@ const Scenario& iiwaScenario() {
     return Scenario{&plant, IterativeGains{K, 2.0 * K.cwiseProduct(B).cwiseSqrt(), 0.3},
                     Eigen::VectorXd::Zero(7),
                     (Eigen::VectorXd(7) << 0.3, 0.8, -0.4, -1.2, 0.5, 0.9, -0.2).finished(), 0.5, 1.5, 10.0};
+  }();
+  return scenario;
+}
+
+// The same run with the motors saturating at the URDF's efforts (176, 176, 110, 110, 110, 40,
+// 40 Nm): the clamp makes the right-hand side's derivative jump, which the error control of
+// either stepper has to resolve.
+const Scenario& iiwaSaturatedScenario() {
+  static const Scenario scenario = [] {
+    static const Arm arm = loadArmFile(EJTUNE_SOURCE_DIR "/arms/iiwa7.yaml");
+    Scenario s = iiwaScenario();
+    s.torque_limit = arm.actuator_limits.torque;
+    return s;
   }();
   return scenario;
 }
@@ -143,6 +159,8 @@ EJTUNE_INTEGRATOR_BENCH(iiwa, rkf78, 1e-8);
 EJTUNE_INTEGRATOR_BENCH(iiwa, rkf78, 1e-6);
 EJTUNE_INTEGRATOR_BENCH(iiwa, dop853, 1e-6);
 EJTUNE_INTEGRATOR_BENCH(iiwa, dop853, 1e-7);
+EJTUNE_INTEGRATOR_BENCH(iiwaSaturated, rkf78, 1e-6);
+EJTUNE_INTEGRATOR_BENCH(iiwaSaturated, dop853, 1e-6);
 EJTUNE_INTEGRATOR_BENCH(seed, rkf78, 1e-9);
 EJTUNE_INTEGRATOR_BENCH(seed, dop853, 1e-9);
 EJTUNE_INTEGRATOR_BENCH(seed, rkf78, 1e-6);
