@@ -20,6 +20,7 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
   options.stop_on_limit = settings.stop_on_limit;
   options.absolute_tolerance = settings.absolute_tolerance;
   options.relative_tolerance = settings.relative_tolerance;
+  options.integrator = settings.integrator;
   options.cancel = settings.cancel;
   options.stop_when_converged = settings.stop_when_converged;
   options.converge_by = settings.converge_by;

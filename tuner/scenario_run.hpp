@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include "analysis/gain_set.hpp"
+#include "analysis/integrator.hpp"
 #include "model/elastic_plant.hpp"
 #include "tuner/scenario_set.hpp"
 
@@ -27,6 +28,7 @@ struct RunSettings {
   bool adaptive = true;             ///< lengthen the horizon until converged is decided
   double absolute_tolerance = 1e-9; ///< integrator
   double relative_tolerance = 1e-9; ///< integrator
+  Integrator integrator = Integrator::rkf78;  ///< the stepper (analysis/integrator.hpp)
   double max_steps_per_second = 0.0; ///< integrator budget per simulated second (0: the simulator's)
   bool stop_when_converged = false; ///< end each run once converged is decided (SimulationOptions)
   double converge_by = std::numeric_limits<double>::infinity();  ///< SimulationOptions::converge_by

@@ -209,6 +209,9 @@ Stage2Options stage2Options(const Arm& arm, const ElasticJointPlant& plant, cons
   // steps of 1e-8 (RKF78; iiwa7: 10400 vs 16800 over 10 s) and t_c moves by ~10 ms of 3 s, well
   // inside what the band margin (stage2_band) covers.
   s2.run.absolute_tolerance = s2.run.relative_tolerance = kStage2Tolerance;
+  // DOP853 with its stability step limit: at 1e-6 on the iiwa 3× fewer instructions than RKF78
+  // with a 19× smaller update error (bench/integrator_bench, README); on the seed arm 1.5×.
+  s2.run.integrator = Integrator::dop853;
   s2.run.limits = options.limits;
   s2.run.stop_on_limit = options.limits.any();  // a candidate that breaks a limit is out: stop paying for it
   // Long enough for three settle windows of the longest period allowed.
