@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "model/input_error.hpp"
+#include "model/input_file.hpp"
 #include "model/urdf_chain.hpp"
 
 namespace ejtune {
@@ -190,12 +191,12 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
   arm.kind = kind == "planar" ? ArmKind::planar : ArmKind::urdf;
   arm.gravity = root["gravity"] ? r.number(root["gravity"], "gravity") : 9.81;
   if (arm.gravity < 0.0) r.fail(root["gravity"], "gravity", "must be non-negative (g0 along −y or −z)");
-  if (!root["joints"]) throw InputError(path, 0, "joints", "is required");
+  if (!root["joints"]) throw InputError(path, root.Mark().line + 1, "joints", "is required (missing from the mapping that starts here)");
 
   if (arm.kind == ArmKind::planar) {
     if (root["urdf"]) r.fail(root["urdf"], "urdf", "only for kind: urdf");
     const YAML::Node links = root["links"];
-    if (!links) throw InputError(path, 0, "links", "is required for a planar arm");
+    if (!links) throw InputError(path, root.Mark().line + 1, "links", "is required for a planar arm (missing from the mapping that starts here)");
     if (!links.IsSequence() || links.size() == 0)
       r.fail(links, "links", "must be a non-empty list of links");
     if (links.size() > static_cast<size_t>(kMaxDof))
@@ -206,12 +207,17 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
     rebuildPlanarModel(arm);
   } else {
     if (root["links"]) r.fail(root["links"], "links", "a urdf arm takes its links from the URDF");
-    if (!root["urdf"]) throw InputError(path, 0, "urdf", "is required for kind: urdf");
+    if (!root["urdf"]) throw InputError(path, root.Mark().line + 1, "urdf", "is required for kind: urdf (missing from the mapping that starts here)");
     const std::string rel = r.text(root["urdf"], "urdf");
     std::filesystem::path urdf = rel;
     if (urdf.is_relative()) urdf = std::filesystem::path(path).parent_path() / urdf;
-    if (!std::filesystem::is_regular_file(urdf))
-      r.fail(root["urdf"], "urdf", "file not found: " + urdf.string());
+    std::error_code ec;  // a symlink loop is an error code here, not a filesystem_error
+    if (!std::filesystem::is_regular_file(urdf, ec))
+      r.fail(root["urdf"], "urdf",
+             (ec && ec.value() != ENOENT ? ec.message() + ": "
+              : std::filesystem::exists(urdf, ec) ? "not a regular file (a directory or a device): "
+                                                  : "file not found: ") +
+                 urdf.string());
     arm.urdf_file = urdf.string();
     // The chain's joint count fixes N; rotor masses are read after we know it.
     UrdfChainInfo chain = loadUrdfChain(arm.urdf_file, arm.gravity, {}, path);
@@ -237,13 +243,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
 }
 
 Arm loadArmFile(const std::string& path) {
-  // An ifstream opens a directory without complaint and reads nothing from it.
-  if (std::filesystem::is_directory(path)) throw InputError(path, 0, "", "is a directory, not an arm file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open the arm file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parseArmYaml(buffer.str(), path);
+  return parseArmYaml(readInputFile(path, "", "arm file"), path);
 }
 
 }  // namespace ejtune

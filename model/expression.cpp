@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace ejtune {
 
@@ -24,8 +25,19 @@ class Parser {
 
  private:
   [[noreturn]] void error(const std::string& what) const {
-    throw std::invalid_argument("'" + s_ + "': " + what);
+    // A hostile expression can be 100 000 characters long: quote only its start.
+    const std::string quoted = s_.size() > 60 ? s_.substr(0, 60) + "..." : s_;
+    throw std::invalid_argument("'" + quoted + "': " + what);
   }
+  // Parentheses and unary signs recurse; a bound keeps 120 000 '(' from overflowing the stack.
+  struct Nesting {
+    explicit Nesting(Parser& p) : p_(p) {
+      if (++p_.depth_ > kMaxExpressionDepth)
+        p_.error("nested deeper than " + std::to_string(kMaxExpressionDepth) + " (parentheses and signs)");
+    }
+    ~Nesting() { --p_.depth_; }
+    Parser& p_;
+  };
   void skip() {
     while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
   }
@@ -54,6 +66,7 @@ class Parser {
     }
   }
   double unary() {
+    const Nesting nesting(*this);
     if (take('-')) return -unary();
     if (take('+')) return unary();
     return primary();
@@ -72,7 +85,9 @@ class Parser {
     const char* begin = s_.c_str() + i_;
     char* end = nullptr;
     const double v = std::strtod(begin, &end);
-    if (end == begin) error(i_ < s_.size() ? "expected a number at '" + s_.substr(i_) + "'" : "expected a number");
+    if (end == begin)
+      error(i_ < s_.size() ? "expected a number at '" + s_.substr(i_, 20) + (s_.size() - i_ > 20 ? "...'" : "'")
+                           : "expected a number");
     // strtod accepts "nan" and "inf": those are not numbers a user means.
     if (!std::isfinite(v)) error("value is not finite");
     i_ += static_cast<size_t>(end - begin);
@@ -81,6 +96,7 @@ class Parser {
 
   const std::string& s_;
   size_t i_ = 0;
+  int depth_ = 0;
 };
 
 }  // namespace

@@ -8,6 +8,10 @@
 
 namespace ejtune {
 
+/// Deepest nesting of parentheses and unary signs an expression may have; deeper is an error
+/// (the parser recurses, and a flag or a scenario file is user input).
+inline constexpr int kMaxExpressionDepth = 100;
+
 /// Evaluates one expression; throws std::invalid_argument with a message on bad syntax.
 double evaluateExpression(const std::string& text);
 

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "model/input_error.hpp"
+#include "model/input_file.hpp"
 #include "model/spatial_arm.hpp"
 #include "model/urdf_document.hpp"
 
@@ -190,13 +191,10 @@ class ChainBuilder {
 UrdfChainInfo loadUrdfChain(const std::string& urdf_path, double gravity,
                             const std::vector<double>& rotor_mass, const std::string& arm_file) {
   ChainBuilder builder(urdf_path, arm_file);
-  std::ifstream in(urdf_path);
-  if (!in) builder.fail("cannot open the URDF file");
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = readInputFile(urdf_path, "urdf", "URDF file");
 
   // A missing plug-in is an installation problem, not bad input: its runtime_error goes up as is.
-  const UrdfDocument model = parseUrdf(text.str());
+  const UrdfDocument model = parseUrdf(text);
   if (!model.valid)
     builder.fail("not a valid URDF" + (model.messages.empty() ? std::string() : ": " + model.messages));
   return builder.build(model, gravity, rotor_mass);

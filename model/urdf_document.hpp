@@ -57,7 +57,11 @@ struct UrdfDocument {
 /// Parses URDF text with urdfdom (through its plug-in; see model/plugin.hpp). Never throws for
 /// bad URDF: `valid` is false and `messages` says why. Throws std::runtime_error if the plug-in
 /// cannot be loaded.
+/// XML deeper than kUrdfMaxDepth or with more than kUrdfMaxElements elements is refused (not valid,
+/// with the line) before urdfdom parses it.
 UrdfDocument parseUrdf(const std::string& text);
+inline constexpr int kUrdfMaxDepth = 64;
+inline constexpr long kUrdfMaxElements = 100000;
 
 inline constexpr int kUrdfPluginVersion = 1;
 using UrdfPluginParse = void (*)(const std::string&, UrdfDocument&);

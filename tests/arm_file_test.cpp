@@ -109,6 +109,7 @@ std::vector<BadCase> badCases() {
       // Missing required fields (within a mapping: the mapping's line).
       {"missing mass", edit(5, "  - {length: 1.0}"), 5, "links[0].mass"},
       {"missing length", edit(6, "  - {mass: 7.5}"), 6, "links[1].length"},
+      {"missing joints", "# an arm\nlinks:\n  - {length: 1, mass: 1}\n", 2, "joints"},  // the top mapping's line
       // Wrong shapes and kinds.
       {"link not a mapping", edit(6, "  - [0.8, 7.5]"), 6, "links[1]"},
       {"links not a list", "links: {length: 1, mass: 1}\njoints:\n  stiffness: [1]\n  rotor_inertia: [1]\n", 1, "links"},
