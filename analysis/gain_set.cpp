@@ -8,6 +8,8 @@
 
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
+#include "model/input_file.hpp"
+#include "model/output_file.hpp"
 
 namespace ejtune {
 
@@ -36,19 +38,20 @@ Eigen::VectorXd readVector(const YAML::Node& node, const std::string& path,
 }  // namespace
 
 GainSet readGainSet(const std::string& path, int n) {
+  const std::string text = readInputFile(path, "--gains", "gains file");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, 0, "--gains", "cannot open the gains file");
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, e.mark.line + 1, "", "not valid YAML (the line is as close as the parser gets): " + e.msg);
   }
   if (!root.IsMap()) throw InputError(path, 1, "", "a gains file must be a YAML mapping");
   const std::set<std::string> allowed = {"kp", "kd", "beta", "gamma", "trigger", "period",
                                          "threshold", "min_dwell", "ramp", "arm", "stiffness", "mode"};
   for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar())
+      throw InputError(path, entry.first.Mark().line + 1, "", "keys must be plain names, not a list or a mapping");
+    const std::string key = entry.first.Scalar();
     if (!allowed.count(key))
       throw InputError(path, entry.first.Mark().line + 1, key, "unknown key in a gains file");
   }
@@ -61,6 +64,8 @@ GainSet readGainSet(const std::string& path, int n) {
   if (!(set.gains.beta > 0.0)) throw InputError(path, root["beta"].Mark().line + 1, "beta", "must be positive");
   if (root["gamma"] && !root["gamma"].IsNull()) set.gamma = readNumber(root["gamma"], path, "gamma");
   if (root["trigger"]) {
+    if (!root["trigger"].IsScalar())
+      throw InputError(path, root["trigger"].Mark().line + 1, "trigger", "must be timer, velocity or either");
     const std::string kind = root["trigger"].Scalar();
     if (kind == "timer") set.trigger.kind = UpdateTrigger::Kind::timer;
     else if (kind == "velocity") set.trigger.kind = UpdateTrigger::Kind::velocity;
@@ -74,6 +79,20 @@ GainSet readGainSet(const std::string& path, int n) {
   optional("threshold", set.trigger.threshold);
   optional("min_dwell", set.trigger.min_dwell);
   optional("ramp", set.ramp);
+  // Checked here, so that the message names this file and line, not the flag of the same name.
+  auto check = [&](const char* key, bool ok, const std::string& what) {
+    if (!ok) throw InputError(path, root[key].Mark().line + 1, key, what);
+  };
+  check("kp", (set.gains.kp.array() > 0).all(), "K_P must be positive");
+  check("kd", (set.gains.kd.array() >= 0).all(), "K_D must be non-negative");
+  if (root["period"] && !root["period"].IsNull())
+    check("period", set.trigger.period >= kShortestPeriod,
+          "must be at least " + std::to_string(kShortestPeriod) + " s (one servo cycle), got " + root["period"].Scalar());
+  if (root["threshold"] && !root["threshold"].IsNull())
+    check("threshold", set.trigger.threshold > 0, "must be positive");
+  if (root["min_dwell"] && !root["min_dwell"].IsNull())
+    check("min_dwell", set.trigger.min_dwell >= 0, "must be non-negative");
+  if (root["ramp"] && !root["ramp"].IsNull()) check("ramp", set.ramp >= 0, "must be non-negative");
   return set;
 }
 
@@ -98,9 +117,7 @@ void writeGainSet(const std::string& path, const GainSet& set) {
   out << YAML::Key << "min_dwell" << YAML::Value << set.trigger.min_dwell;
   out << YAML::Key << "ramp" << YAML::Value << set.ramp;
   out << YAML::EndMap;
-  std::ofstream file(path);
-  if (!file) throw InputError(path, 0, "--out", "cannot write the gains file");
-  file << out.c_str() << "\n";
+  writeFileAtomically(path, std::string(out.c_str()) + "\n");
 }
 
 }  // namespace ejtune

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "model/input_error.hpp"
+#include "model/output_file.hpp"
 
 namespace ejtune {
 
@@ -78,8 +79,7 @@ std::string SimulationResult::fullReport() const {
 }
 
 void TimeSeries::writeCsv(const std::string& path, const Eigen::VectorXd& q_desired) const {
-  std::ofstream out(path);
-  if (!out) throw InputError(path, 0, "--out", "cannot write the file");
+  std::ostringstream out;
   out << "t";
   const char* groups[] = {"q", "theta", "qdot", "thetadot"};
   for (const char* g : groups)
@@ -101,6 +101,7 @@ void TimeSeries::writeCsv(const std::string& path, const Eigen::VectorXd& q_desi
     put((q_desired - state[k].head(dof)).norm());
     out << "\n";
   }
+  writeFileAtomically(path, out.str());
 }
 
 }  // namespace ejtune

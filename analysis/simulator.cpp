@@ -1,7 +1,10 @@
 #include "analysis/simulator.hpp"
 
 #include <boost/numeric/odeint.hpp>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 namespace ejtune {
@@ -17,6 +20,12 @@ double settleWindow(const UpdateTrigger& trigger, bool learns) {
 namespace {
 
 using State = std::vector<double>;
+
+std::string formatTime(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", t);
+  return buf;
+}
 
 // Everything a run tracks at the integrator's accepted steps.
 class Observer {
@@ -107,6 +116,7 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
                                          odeint::runge_kutta_fehlberg78<State>());
   Observer observer(plant, q_desired, options, result);
 
+  const auto wall_start = std::chrono::steady_clock::now();
   double t = 0.0;
   controller.start(t, x.data());
   control(t, x.data());
@@ -128,7 +138,15 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
     }
     if (result.steps >= options.max_steps) {
       // Not a blow-up: the run is cut short and reported as such (neither converged nor diverged).
-      result.stop_reason = "integration budget of " + std::to_string(options.max_steps) + " steps exhausted";
+      result.stop_reason = "step budget reached at t = " + formatTime(t) + " s (" + std::to_string(options.max_steps) +
+                           " steps; a stiff or very long run)";
+      break;
+    }
+    // The clock is read every 256 attempted steps: ~1 ms on the slowest plants.
+    if (std::isfinite(options.max_seconds) && ((result.steps + result.rejected_steps) & 255) == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() > options.max_seconds) {
+      result.stop_reason = "time budget of " + formatTime(options.max_seconds) + " s reached at t = " + formatTime(t) +
+                           " s (" + std::to_string(result.steps) + " steps)";
       break;
     }
     const double target = std::min(options.duration, next_timer);

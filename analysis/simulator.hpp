@@ -24,7 +24,10 @@ struct SimulationOptions {
   Eigen::VectorXd torque_limit; ///< |u_j| ≤ L_j when not empty (the motor saturates)
   bool record_series = false;   ///< keep the time series (for CSV and figures)
   double speed_limit = 1e4;     ///< |q̇|, |θ̇| beyond this [rad/s] is a runaway: diverged
-  long max_steps = 20'000'000;  ///< integration budget; exhausting it ends the run as diverged
+  long max_steps = 20'000'000;  ///< integration budget; exhausting it ends the run (stop_reason), not diverged
+  /// Wall-clock budget [s]: a stiff or endless run (K = 1e12, K_D = 1e9, a horizon of 1e9 s) ends
+  /// here as a result whose stop_reason says so, instead of running for hours.
+  double max_seconds = std::numeric_limits<double>::infinity();
   /// End the run as soon as it is converged in the sense of SPEC §2 for a horizon ending now
   /// (‖q − q_d‖∞ ≤ tolerance for a whole settle window): what a run of exactly that horizon would
   /// report. A search that only needs t_c stops paying for the rest of the horizon; final_time then

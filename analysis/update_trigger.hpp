@@ -5,6 +5,11 @@
 
 namespace ejtune {
 
+/// The shortest timer period accepted [s]. An iteration of the learning scheme shorter than one
+/// cycle of a servo loop (1 kHz) means nothing physically, and each period costs the simulator at
+/// least one step: 1e-9 s over 12 s would be 1.2e10 steps.
+inline constexpr double kShortestPeriod = 1e-3;
+
 struct UpdateTrigger {
   enum class Kind { timer, velocity, either };
   Kind kind = Kind::timer;

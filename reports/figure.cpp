@@ -10,6 +10,10 @@
 #include <sstream>
 #include <thread>
 
+#include "model/output_file.hpp"
+#include "reports/interrupt.hpp"
+#include "reports/workers.hpp"
+
 namespace ejtune {
 namespace {
 
@@ -52,6 +56,7 @@ std::string gnuplotQuote(const std::string& text) {
   std::string out = "'";
   for (char c : text) {
     if (c == '\'') out += "''";
+    else if (c == '\n' || c == '\r') out += ' ';  // a newline would end the gnuplot command
     else out += c;
   }
   return out + "'";
@@ -107,10 +112,10 @@ RenderedFigure writeFigure(const std::string& directory, const Figure& figure) {
   out.svg = figure.name + ".svg";
   out.png = figure.name + ".png";
   for (const auto& [file, contents] : figure.data) {
-    std::ofstream(directory + "/" + file) << contents;
+    writeFileAtomically(directory + "/" + file, contents);
     out.data.push_back(file);
   }
-  std::ofstream(directory + "/" + out.script) << gnuplotScript(figure);
+  writeFileAtomically(directory + "/" + out.script, gnuplotScript(figure));
   return out;
 }
 
@@ -119,6 +124,10 @@ void renderFigures(std::vector<RenderedFigure>& figures, int jobs) {
   auto worker = [&] {
     for (size_t k = next++; k < figures.size(); k = next++) {
       RenderedFigure& f = figures[k];
+      if (interruptRequested()) {  // Ctrl-C also ended the gnuplot running then: start no more
+        f.error = "not rendered: interrupted";
+        continue;
+      }
       const std::string log = f.name + ".log";
       const int status = runGnuplot(f.directory, f.script, log);
       const std::filesystem::path dir(f.directory);
@@ -134,10 +143,7 @@ void renderFigures(std::vector<RenderedFigure>& figures, int jobs) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  const int n = std::max(1, std::min<int>(jobs, static_cast<int>(figures.size())));
-  for (int k = 0; k < n; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  startWorkers(std::max(1, std::min<int>(jobs, static_cast<int>(figures.size()))), worker);
 }
 
 }  // namespace ejtune

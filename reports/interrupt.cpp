@@ -1,6 +1,9 @@
 #include "reports/interrupt.hpp"
 
+#include <unistd.h>
+
 #include <csignal>
+#include <cstring>
 
 namespace ejtune {
 namespace {
@@ -13,7 +16,32 @@ extern "C" void onInterrupt(int) {
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
 }
 
+const char* exit_message = "";
+const char* exit_json = "";
+
+void writeAll(int fd, const char* text) {  // async-signal-safe
+  std::size_t left = std::strlen(text);
+  while (left > 0) {
+    const ssize_t n = ::write(fd, text, left);
+    if (n <= 0) return;
+    text += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+extern "C" void onInterruptExit(int) {
+  writeAll(2, exit_message);
+  writeAll(1, exit_json);
+  _exit(130);
+}
+
 }  // namespace
+
+void installInterruptExit(const char* message, const char* json) {
+  exit_message = message;
+  exit_json = json;
+  std::signal(SIGINT, onInterruptExit);
+}
 
 const std::atomic<bool>& installInterruptFlag() {
   static const bool installed = [] {
@@ -23,5 +51,7 @@ const std::atomic<bool>& installInterruptFlag() {
   (void)installed;
   return interrupted;
 }
+
+bool interruptRequested() { return interrupted.load(); }
 
 }  // namespace ejtune

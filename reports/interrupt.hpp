@@ -10,4 +10,11 @@ namespace ejtune {
 /// Installs the handler (idempotent) and returns the flag it sets.
 const std::atomic<bool>& installInterruptFlag();
 
+/// For a run that cannot stop between steps (tune): Ctrl-C writes `message` (and `json`, when not
+/// empty, to stdout) and ends the process with status 130 at once. Both strings must outlive the run.
+void installInterruptExit(const char* message, const char* json);
+
+/// True once Ctrl-C was pressed with the handler installed (false if it never was installed).
+bool interruptRequested();
+
 }  // namespace ejtune

@@ -3,6 +3,8 @@
 #include <filesystem>
 
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
 
 namespace ejtune {
 namespace {
@@ -37,15 +39,21 @@ RegionJournal::RegionJournal(const std::string& dir, const nlohmann::json& setti
     }
   }
   out_.open(path_, fresh ? std::ios::trunc : std::ios::app);
-  if (!out_) throw InputError(path_, 0, "--out", "cannot write the journal");
+  if (!out_) throw OutputError(path_, "cannot open the journal");
   if (ends_cut) out_ << "\n";
-  if (fresh) out_ << nlohmann::json{{"ejtune_region_journal", 1}, {"settings", settings}}.dump() << "\n" << std::flush;
+  if (fresh) out_ << jsonText({{"ejtune_region_journal", 1}, {"settings", settings}}, -1) << "\n" << std::flush;
+  if (!out_) throw OutputError(path_, "cannot write the journal");
 }
 
 void RegionJournal::append(const RegionSample& sample) {
-  const std::string line = sample.toJson().dump();
+  const std::string line = jsonText(sample.toJson(), -1);
   std::lock_guard<std::mutex> guard(lock_);
   out_ << line << "\n" << std::flush;
+  if (!out_) failed_ = true;
+}
+
+void RegionJournal::check() const {
+  if (failed_) throw OutputError(path_, "a point could not be written to the journal (device full?)");
 }
 
 std::vector<RegionSample> loadRegionJournal(const std::string& dir, const nlohmann::json& settings) {
@@ -72,7 +80,7 @@ std::vector<RegionSample> loadRegionJournal(const std::string& dir, const nlohma
       const std::string diff = firstDifference(j["settings"], settings);
       if (!diff.empty())
         throw InputError(path, 1, diff,
-                         "this run was made with other settings (" + j["settings"].dump() +
+                         "this run was made with other settings (" + jsonText(j["settings"], -1) +
                              "); resume with the same command line");
       continue;
     }

@@ -23,11 +23,15 @@ class RegionJournal {
   /// Appends one point (thread-safe) and flushes.
   void append(const RegionSample& sample);
   const std::string& path() const { return path_; }
+  /// Throws OutputError when a line could not be written (a full device): append, called from the
+  /// sampler's threads, only remembers the failure.
+  void check() const;
 
  private:
   std::string path_;
   std::ofstream out_;
   std::mutex lock_;
+  bool failed_ = false;
 };
 
 /// Reads the points of DIR/points.jsonl. Throws InputError (flag --resume) when the file is

@@ -10,6 +10,8 @@
 #include "analysis/pd_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
 #include "reports/region_geometry.hpp"
 #include "reports/region_journal.hpp"
 #include "reports/report_page.hpp"
@@ -184,8 +186,7 @@ std::string csvNumber(const std::optional<double>& v) { return v ? number(*v) : 
 }  // namespace
 
 void writeRegionSamplesCsv(const std::string& path, const RegionResult& r) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path, 0, "--out", "cannot write the file");
+  std::ostringstream out;
   out << "i,j," << r.x.key() << "," << r.y.key()
       << ",theory_holds,theory_margin,gamma,rho_bound,static_contracts,rho_local,static_margin,"
          "simulated,converged,diverged,convergence_time,iterations,updates,final_error,tail_error,simulated_margin,"
@@ -211,6 +212,7 @@ void writeRegionSamplesCsv(const std::string& path, const RegionResult& r) {
       out << "0,,,,,,,,,\n";
     }
   }
+  writeFileAtomically(path, out.str());
 }
 
 std::vector<Figure> regionFigures(const RegionResult& r) {
@@ -237,7 +239,7 @@ std::vector<Figure> regionFigures(const RegionResult& r) {
 std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const RegionResult& r,
                                               const RegionReportContext& context) {
   std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/region.json") << r.toJson().dump(2) << "\n";
+  writeFileAtomically(dir + "/region.json", jsonText(r.toJson()) + "\n");
   writeRegionSamplesCsv(dir + "/samples.csv", r);
 
   std::vector<RenderedFigure> figures;
@@ -293,6 +295,7 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
                  "infinite-dwell iteration map (ρ_local < 1 at q_d) and in the full simulation (SPEC §2's "
                  "convergence within the horizon).");
   if (!context.command.empty()) page.code(context.command);
+  for (const std::string& w : context.warnings) page.paragraph("Warning: " + w);
   page.heading("Regions");
   auto row = [&](const std::string& name, const VerdictRegion& v, const std::string& meaning) {
     return std::vector<std::string>{name, meaning,
@@ -338,7 +341,7 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
     page.heading("Settings");
     std::vector<std::vector<std::string>> rows;
     for (const auto& [key, value] : context.settings.items())
-      rows.push_back({key, value.is_string() ? value.get<std::string>() : value.dump()});
+      rows.push_back({key, value.is_string() ? value.get<std::string>() : jsonText(value, -1)});
     page.table({"setting", "value"}, rows);
   }
   page.heading("Files");

@@ -32,6 +32,7 @@ struct RegionReportContext {
   std::string alpha_source;     ///< how α was obtained
   std::vector<ChosenPoint> points;  ///< time responses to show
   nlohmann::json settings;      ///< the base settings, for the page
+  std::vector<std::string> warnings;  ///< shown first on the page (e.g. a horizon too short to converge)
 };
 
 /// Writes everything into dir; returns the figures (rendered or with the reason why not).

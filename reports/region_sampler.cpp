@@ -145,7 +145,10 @@ SamplerResult sampleAdaptively(const SamplerOptions& options, const PointEvaluat
     };
     const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size())));
     std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    try {
+      for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    } catch (const std::exception&) {  // a thread that cannot be created: fewer workers, not an abort
+    }
     worker();
     for (auto& t : pool) t.join();
     if (cancelled()) {

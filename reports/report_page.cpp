@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "model/input_error.hpp"
+#include "model/output_file.hpp"
 
 namespace ejtune {
 namespace {
@@ -50,6 +51,25 @@ std::string htmlEscape(const std::string& text) {
   return out;
 }
 
+// Markdown renders inline HTML: user text (an arm name, a path) is HTML-escaped there too.
+std::string markdownText(const std::string& text) { return htmlEscape(text); }
+
+std::string markdownLine(const std::string& text) {
+  std::string out = htmlEscape(text);
+  for (char& c : out)
+    if (c == '\n' || c == '\r') c = ' ';  // a newline would end a table row or a heading
+  return out;
+}
+
+std::string markdownLabel(const std::string& text) {
+  std::string out;
+  for (char c : markdownLine(text)) {
+    if (c == '[' || c == ']' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string base64Encode(const std::string& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -88,23 +108,28 @@ std::string formatNumber(double value, int digits) {
 }
 
 ReportPage::ReportPage(std::string title) : title_(std::move(title)) {
-  markdown_ = "# " + title_ + "\n\n";
+  markdown_ = "# " + markdownLine(title_) + "\n\n";
 }
 
 void ReportPage::heading(const std::string& text, int level) {
   level = std::clamp(level, 2, 4);
   html_body_ += "<h" + std::to_string(level) + ">" + htmlEscape(text) + "</h" + std::to_string(level) + ">\n";
-  if (!html_only_) markdown_ += std::string(level, '#') + " " + text + "\n\n";
+  if (!html_only_) markdown_ += std::string(level, '#') + " " + markdownLine(text) + "\n\n";
 }
 
 void ReportPage::paragraph(const std::string& text) {
   html_body_ += "<p>" + htmlEscape(text) + "</p>\n";
-  if (!html_only_) markdown_ += text + "\n\n";
+  if (!html_only_) markdown_ += markdownText(text) + "\n\n";
 }
 
 void ReportPage::code(const std::string& text) {
   html_body_ += "<pre>" + htmlEscape(text) + "</pre>\n";
-  if (!html_only_) markdown_ += "```\n" + text + "\n```\n\n";
+  if (!html_only_) {
+    // A fence longer than any run of backticks in the text, so the text cannot close it.
+    std::string fence = "```";
+    while (text.find(fence) != std::string::npos) fence += '`';
+    markdown_ += fence + "\n" + text + "\n" + fence + "\n\n";
+  }
 }
 
 void ReportPage::table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
@@ -118,9 +143,9 @@ void ReportPage::table(const std::vector<std::string>& header, const std::vector
   }
   html_body_ += "</table>\n";
   if (html_only_) return;
-  auto cell = [](std::string text) {
+  auto cell = [](const std::string& text) {
     std::string out;
-    for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    for (char c : markdownLine(text)) out += c == '|' ? std::string("\\|") : std::string(1, c);
     return out;
   };
   markdown_ += "|";
@@ -151,9 +176,9 @@ void ReportPage::figure(const RenderedFigure& figure, const std::string& link_pr
   html_body_ += ")</small></figcaption>\n</figure>\n";
   if (html_only_) return;
   if (figure.rendered)
-    markdown_ += "![" + figure.caption + "](" + link_prefix + figure.svg + ")\n\n";
+    markdown_ += "![" + markdownLabel(figure.caption) + "](" + link_prefix + figure.svg + ")\n\n";
   else
-    markdown_ += "*Figure " + figure.name + " not rendered: " + figure.error + "*\n\n";
+    markdown_ += "*Figure " + markdownLine(figure.name) + " not rendered: " + markdownLine(figure.error) + "*\n\n";
 }
 
 std::string ReportPage::html() const {
@@ -165,16 +190,8 @@ std::string ReportPage::html() const {
 std::string ReportPage::markdown() const { return markdown_; }
 
 void ReportPage::write(const std::string& html_path, const std::string& markdown_path) const {
-  if (!html_path.empty()) {
-    std::ofstream out(html_path);
-    if (!out) throw InputError(html_path, 0, "--out", "cannot write the file");
-    out << html();
-  }
-  if (!markdown_path.empty()) {
-    std::ofstream out(markdown_path);
-    if (!out) throw InputError(markdown_path, 0, "--out", "cannot write the file");
-    out << markdown();
-  }
+  if (!html_path.empty()) writeFileAtomically(html_path, html());
+  if (!markdown_path.empty()) writeFileAtomically(markdown_path, markdown());
 }
 
 }  // namespace ejtune

@@ -37,6 +37,12 @@ class ReportPage {
 };
 
 std::string htmlEscape(const std::string& text);
+/// User text in Markdown: HTML-escaped (Markdown passes inline HTML through).
+std::string markdownText(const std::string& text);
+/// The same on one line (headings, table cells): newlines become spaces.
+std::string markdownLine(const std::string& text);
+/// The same inside [ ] (an image's alt text): brackets and backslashes escaped.
+std::string markdownLabel(const std::string& text);
 std::string base64Encode(const std::string& bytes);
 /// Formats a number with `digits` significant digits ("–" for NaN).
 std::string formatNumber(double value, int digits = 4);

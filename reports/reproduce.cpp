@@ -14,8 +14,11 @@
 #include "analysis/pd_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/elastic_plant.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
 #include "reports/report_page.hpp"
 #include "reports/time_response_figures.hpp"
+#include "reports/workers.hpp"
 
 namespace ejtune {
 namespace {
@@ -138,9 +141,7 @@ ReproduceResult reproduceSeedScenarios(const ReproduceOptions& options) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < std::max(1, options.threads); ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  startWorkers(std::max(1, options.threads), worker);
   for (auto& o : result.scenarios) o.measured = measureRun(o.iterative, o.pd, options.period, o.scenario.q_desired);
 
   // What the theory says about each scenario: (a)–(d) with the report's γ, and ρ_local. α does
@@ -226,7 +227,7 @@ std::vector<RenderedFigure> writeReproduceReport(const ReproduceResult& result, 
     j["rho_local"] = std::isfinite(o.rho_local) ? nlohmann::json(o.rho_local) : nlohmann::json();
     j["iterative"] = o.iterative.toJson();
     j["pd"] = o.pd.toJson();
-    std::ofstream(dir + "/" + o.scenario.name + ".json") << j.dump(2) << "\n";
+    writeFileAtomically(dir + "/" + o.scenario.name + ".json", jsonText(j) + "\n");
     TimeResponse input;
     input.label = o.scenario.name;
     input.run = &o.iterative;

@@ -8,6 +8,8 @@
 
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
+#include "model/input_file.hpp"
+#include "model/output_file.hpp"
 
 namespace ejtune {
 
@@ -38,16 +40,19 @@ double unitDraw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) 
 }  // namespace
 
 std::vector<Scenario> readScenarioFile(const std::string& path, int n) {
+  const std::string text = readInputFile(path, "--scenarios", "scenario file");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, 0, "--scenarios", "cannot read the scenario file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, "", "YAML error: " + e.msg);
+    throw InputError(path, e.mark.line + 1, "", "not valid YAML (the line is as close as the parser gets): " + e.msg);
   }
   if (!root.IsSequence() || root.size() == 0)
     throw InputError(path, root.Mark().line + 1, "", "a scenario file is a non-empty list of {q0, qd}");
+  if (root.size() > static_cast<std::size_t>(kMaxScenarios))
+    throw InputError(path, root.Mark().line + 1, "", "at most " + std::to_string(kMaxScenarios) +
+                                                         " scenarios (each is a full simulation), the file has " +
+                                                         std::to_string(root.size()));
   std::vector<Scenario> scenarios;
   for (std::size_t k = 0; k < root.size(); ++k) {
     const YAML::Node entry = root[k];
@@ -55,6 +60,8 @@ std::vector<Scenario> readScenarioFile(const std::string& path, int n) {
     const std::string where = "[" + std::to_string(k) + "]";
     if (!entry.IsMap()) throw InputError(path, line, where, "each scenario is a map {q0: [...], qd: [...]}");
     for (const auto& item : entry) {
+      if (!item.first.IsScalar())
+        throw InputError(path, item.first.Mark().line + 1, where, "keys must be q0 or qd, not a list or a mapping");
       const std::string key = item.first.Scalar();
       if (key != "q0" && key != "qd")
         throw InputError(path, item.first.Mark().line + 1, where + "." + key, "unknown key (q0, qd expected)");
@@ -85,9 +92,7 @@ void writeScenarioFile(const std::string& path, const std::vector<Scenario>& sce
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
-  std::ofstream file(path);
-  if (!file) throw InputError(path, 0, "--out", "cannot write the scenario file");
-  file << out.c_str() << "\n";
+  writeFileAtomically(path, std::string(out.c_str()) + "\n");
 }
 
 std::vector<Scenario> randomScenarios(const Arm& arm, int count, std::uint64_t seed) {
@@ -121,6 +126,10 @@ std::vector<Scenario> resolveScenarios(const ScenarioRequest& request, const Arm
     throw InputError("--random", 0, "--random", "give either --scenarios FILE or --random N, not both");
   if (request.random && *request.random < 0)
     throw InputError("--random", 0, "--random", "must be a non-negative count");
+  if (request.random && *request.random > kMaxScenarios)
+    throw InputError("--random", 0, "--random",
+                     "at most " + std::to_string(kMaxScenarios) + " scenarios (each is a full simulation), got " +
+                         std::to_string(*request.random));
   std::vector<Scenario> set;
   if (request.q0) set.push_back({*request.q0, *request.qd, "given"});
   if (!request.file.empty()) {

@@ -52,5 +52,8 @@ std::vector<Scenario> heldOutScenarios(const Arm& arm, int count, std::uint64_t 
 
 /// Number of random scenarios used when a non-3-joint arm gets no scenario flags.
 inline constexpr int kDefaultRandomScenarios = 4;
+/// The most scenarios a set may hold (--random N or a file): each is a full simulation per
+/// verification; more is a budget error (exit 2), not an hours-long run.
+inline constexpr int kMaxScenarios = 1000;
 
 }  // namespace ejtune

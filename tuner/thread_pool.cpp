@@ -1,11 +1,38 @@
 #include "tuner/thread_pool.hpp"
 
+#include <iostream>
+
 namespace ejtune {
 
 ThreadPool::ThreadPool(unsigned threads) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  workers_.reserve(threads);
-  for (unsigned i = 0; i < threads; ++i) workers_.emplace_back([this] { work(); });
+  requested_ = threads;
+  // A thread that cannot be created (a process or memory limit) must not end the run: the pool
+  // degrades to the workers it has, and with none the caller's thread runs each task (submit).
+  try {
+    workers_.reserve(threads);
+  } catch (const std::bad_alloc&) {
+  }
+  for (unsigned i = 0; i < threads; ++i) {
+    try {
+      workers_.emplace_back([this] { work(); });
+    } catch (const std::exception&) {  // std::system_error (EAGAIN), or bad_alloc for its stack
+      break;
+    }
+  }
+  if (workers_.size() < threads)
+    std::cerr << "ejtune: note: could start only " << workers_.size() << " of " << threads
+              << " threads (a process or memory limit); running on "
+              << (workers_.empty() ? "the main thread alone" : std::to_string(workers_.size()) + " threads") << "\n";
+}
+
+unsigned clampThreads(unsigned requested, const char* flag) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned most = kThreadsPerCore * cores;
+  if (requested <= most) return requested;
+  std::cerr << "ejtune: note: " << flag << " " << requested << " clamped to " << most << " (" << kThreadsPerCore
+            << " per core on " << cores << " cores): the simulations are CPU-bound, more threads only add memory\n";
+  return most;
 }
 
 ThreadPool::~ThreadPool() {
@@ -20,6 +47,10 @@ ThreadPool::~ThreadPool() {
 std::future<void> ThreadPool::submit(std::function<void()> task) {
   std::packaged_task<void()> packaged(std::move(task));
   auto future = packaged.get_future();
+  if (workers_.empty()) {  // not a single worker could be started: run it here
+    packaged();
+    return future;
+  }
   {
     std::lock_guard lock(mutex_);
     queue_.push_back(std::move(packaged));

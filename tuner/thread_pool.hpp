@@ -23,7 +23,9 @@ class ThreadPool {
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
 
+  /// The workers running: fewer than asked for when threads could not be created (said on stderr).
   unsigned size() const { return static_cast<unsigned>(workers_.size()); }
+  unsigned requested() const { return requested_; }
 
   /// Queues a task; the future reports its completion (and rethrows what it threw).
   std::future<void> submit(std::function<void()> task);
@@ -39,6 +41,13 @@ class ThreadPool {
   std::mutex mutex_;
   std::condition_variable ready_;
   bool stopping_ = false;
+  unsigned requested_ = 0;
 };
+
+/// More simulation threads than this per core only cost memory (the work is CPU-bound).
+inline constexpr unsigned kThreadsPerCore = 4;
+/// `requested` (a --threads value, 0 = all cores), at most kThreadsPerCore per core; a clamp is
+/// said on stderr, naming `flag`.
+unsigned clampThreads(unsigned requested, const char* flag);
 
 }  // namespace ejtune
