@@ -1,10 +1,14 @@
 // ejtune alpha: the α bracket of an arm over its domain (SPEC §3, §8).
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <iostream>
 
 #include "analysis/alpha.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
 
 namespace ejtune::cli {
 namespace {
@@ -13,14 +17,24 @@ struct AlphaFlags {
   ArmFlags arm;
   OutputFlags output;
   std::string method = "all", samples, seed, sampler, rtol, max_seconds, max_boxes, bound;
-  bool quiet = false;
+  ProgressFlags progress;
 };
+
+// Budgets: more samples than this is memory for nothing (the optimizer polishes the best ones),
+// and the time budget ends every method with the bracket reached so far.
+constexpr double kMostSamples = 1e8;
+constexpr double kLongestSeconds = 3600.0;
 
 // A count flag: a `pi`-free expression such as 20000 or 2e4 that is a non-negative integer.
 long parseCount(const std::string& text, const std::string& flag, double largest) {
   const double x = parseScalarFlag(text, flag);
-  if (!(x >= 0) || x != std::floor(x) || x > largest)
+  if (!(x >= 0) || x != std::floor(x))
     throw InputError(flag, 0, flag, "must be a non-negative integer, not '" + text + "'");
+  if (x > largest) {
+    char most[32];
+    std::snprintf(most, sizeof most, "%g", largest);
+    throw InputError(flag, 0, flag, std::string("must be at most ") + most + ", not '" + text + "'");
+  }
   return static_cast<long>(x);
 }
 
@@ -31,7 +45,7 @@ AlphaOptions parseOptions(const AlphaFlags& f) {
   else if (f.method == "certified") o.method = AlphaOptions::Method::certified;
   else if (f.method == "all") o.method = AlphaOptions::Method::all;
   else throw InputError("--method", 0, "--method", "must be sampling, optimization, certified or all, not '" + f.method + "'");
-  if (!f.samples.empty()) o.samples = parseCount(f.samples, "--samples", 1e12);
+  if (!f.samples.empty()) o.samples = parseCount(f.samples, "--samples", kMostSamples);
   if (!f.seed.empty()) o.seed = static_cast<std::uint64_t>(parseCount(f.seed, "--seed", 9e15));
   if (f.sampler == "uniform") o.sampler = AlphaOptions::Sampler::uniform;
   else if (f.sampler.empty() || f.sampler == "sobol") o.sampler = AlphaOptions::Sampler::sobol;
@@ -41,12 +55,17 @@ AlphaOptions parseOptions(const AlphaFlags& f) {
     if (!(o.relative_gap >= 0)) throw InputError("--rtol", 0, "--rtol", "must be non-negative");
   }
   o.max_seconds = positiveScalarFlag(f.max_seconds, "--max-seconds", o.max_seconds);
+  if (o.max_seconds > kLongestSeconds) {
+    std::cerr << "alpha: note: --max-seconds " << o.max_seconds << " clamped to " << kLongestSeconds
+              << " s (one hour); the bracket reached by then is reported\n";
+    o.max_seconds = kLongestSeconds;
+  }
   if (!f.max_boxes.empty()) o.max_boxes = parseCount(f.max_boxes, "--max-boxes", 1e15);
   if (f.bound == "planar") o.box_bound = AlphaOptions::BoxBound::planar_structure;
   else if (f.bound == "enclosure") o.box_bound = AlphaOptions::BoxBound::enclosure;
   else if (!f.bound.empty() && f.bound != "auto")
     throw InputError("--bound", 0, "--bound", "must be auto, planar or enclosure, not '" + f.bound + "'");
-  o.progress = !f.quiet;
+  o.progress = f.progress.show(true);
   return o;
 }
 
@@ -58,7 +77,7 @@ int run(const AlphaFlags& f) {
   const std::string out = prepareOutDir(f.output);
   const AlphaResult result = computeAlpha(arm, options);
   const nlohmann::json json = {{"alpha", result.toJson()}};
-  if (!out.empty()) std::ofstream(out + "/alpha.json") << json.dump(2) << "\n";
+  if (!out.empty()) writeFileAtomically(out + "/alpha.json", jsonText(json) + "\n");
   emit(f.output, json, result.fullReport());
   return kSuccess;
 }
@@ -75,7 +94,7 @@ const Registrar registrar({10, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--max-seconds", flags->max_seconds, "time budget [s] (default 8; the bracket reached by then is reported)");
   sub->add_option("--max-boxes", flags->max_boxes, "certified: branch-and-bound budget (default 2e6)");
   sub->add_option("--bound", flags->bound, "certified box bound: auto|planar|enclosure (default auto)");
-  sub->add_flag("--quiet", flags->quiet, "no progress lines on stderr");
+  addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});

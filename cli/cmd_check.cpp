@@ -7,6 +7,8 @@
 #include "analysis/check.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
 
 namespace ejtune::cli {
 namespace {
@@ -17,6 +19,7 @@ struct CheckFlags {
   OutputFlags output;
   std::string qd, q0, alpha, tol, iterations, reduction, samples, seed;
   bool no_global = false;
+  ProgressFlags progress;
 };
 
 double positiveFlag(const std::string& text, const std::string& flag) {
@@ -63,13 +66,13 @@ int run(const CheckFlags& f) {
     options.alpha_options.seed = options.global.seed;
   }
   options.global_gain = !f.no_global;
-  options.alpha_options.progress = false;
+  options.alpha_options.progress = f.progress.show(false);
   const std::string out = prepareOutDir(f.output);
 
   const CheckResult result = runCheck(arm, set.gains, options);
   const nlohmann::json json = result.toJson();
   if (!out.empty()) {
-    std::ofstream(out + "/check.json") << json.dump(2) << "\n";
+    writeFileAtomically(out + "/check.json", jsonText(json) + "\n");
     std::cerr << "check: wrote " << out << "/check.json\n";
   }
   emit(f.output, json, result.fullReport());
@@ -92,6 +95,7 @@ const Registrar registrar({20, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--samples", flags->samples, "samples over the domain for the global gain (and α) (default 20000)");
   sub->add_option("--seed", flags->seed, "sampling seed (default 1)");
   sub->add_flag("--no-global", flags->no_global, "skip the global gain estimate");
+  addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});

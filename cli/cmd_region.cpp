@@ -10,10 +10,14 @@
 #include "analysis/alpha.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
 #include "reports/interrupt.hpp"
 #include "reports/progress_bar.hpp"
+#include "reports/region_horizon.hpp"
 #include "reports/region_journal.hpp"
 #include "reports/region_output.hpp"
+#include "tuner/thread_pool.hpp"
 
 namespace ejtune::cli {
 namespace {
@@ -26,7 +30,8 @@ struct RegionFlags {
   int resolution = 40, coarse = 9, threads = 0;
   std::vector<std::string> points;
   std::string resume;
-  bool no_simulation = false, quiet = false;
+  bool no_simulation = false;
+  ProgressFlags progress;
   OutputFlags output;
 };
 
@@ -114,9 +119,21 @@ int run(const RegionFlags& f) {
   if (f.resolution < 3 || f.resolution > 1000) throw InputError("--resolution", 0, "--resolution", "must be in [3, 1000]");
   if (f.coarse < 2 || f.coarse > f.resolution) throw InputError("--coarse", 0, "--coarse", "must be in [2, --resolution]");
   if (f.threads < 0) throw InputError("--threads", 0, "--threads", "must be positive");
+  // The horizon must let a point converge in SPEC §2's sense with the longest period of the plane.
+  UpdateTrigger longest = base.set.trigger;
+  for (const RegionAxis* a : {&options.x, &options.y})
+    if (a->name == RegionAxisName::period) longest.period = std::max(longest.period, a->hi);
+  if (f.duration.empty()) base.simulation.duration = defaultRegionHorizon(longest);
+  std::vector<std::string> warnings;
+  if (const auto w = horizonWarning(base.simulation.duration, longest); w && !f.no_simulation) {
+    warnings.push_back(*w);
+    std::cerr << "region: warning: " << *w << "\n";
+  }
   options.resolution = f.resolution;
   options.coarse = f.coarse;
-  options.threads = f.threads > 0 ? f.threads : std::max(1u, std::thread::hardware_concurrency());
+  options.threads = static_cast<int>(clampThreads(f.threads > 0 ? static_cast<unsigned>(f.threads)
+                                                                  : std::max(1u, std::thread::hardware_concurrency()),
+                                                   "--threads"));
   options.simulated = !f.no_simulation;
 
   std::vector<ChosenPoint> points;
@@ -159,7 +176,7 @@ int run(const RegionFlags& f) {
   bool temporary = false;
   if (out.empty()) {
     std::string pattern = (std::filesystem::temp_directory_path() / "ejtune-region-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a temporary directory");
+    if (!mkdtemp(pattern.data())) throw OutputError(pattern, "cannot create a temporary directory");
     out = pattern;
     temporary = true;
   } else {
@@ -176,7 +193,8 @@ int run(const RegionFlags& f) {
   options.on_sample = [&journal](const RegionSample& s) { journal.append(s); };
   options.cancel = &installInterruptFlag();
 
-  ProgressBar bar("region", !f.quiet);
+  const bool quiet = !f.progress.show(true);
+  ProgressBar bar("region", !quiet);
   int simulated_done = 0;
   options.progress = [&](const std::string& stage, const SamplerProgress& p) {
     if (stage == "simulations") simulated_done = p.finished;
@@ -185,11 +203,12 @@ int run(const RegionFlags& f) {
                                                     : "";
     bar.update(stage + " round " + std::to_string(p.round), p.round_finished, p.round_size, note);
   };
-  if (!f.quiet)
+  if (!quiet)
     std::cerr << "region: α = " << alpha << " (" << alpha_source << "), " << options.threads << " threads"
               << (resuming ? ", resuming " + std::to_string(options.resumed.size()) + " points" : "") << "\n";
   RegionResult result = runRegion(base, options);
   bar.finish();
+  journal.check();
 
   if (result.interrupted) {
     std::cerr << "region: interrupted; " << simulated_done << " new simulations and every finished point are kept in "
@@ -198,6 +217,8 @@ int run(const RegionFlags& f) {
   }
   nlohmann::json json = result.toJson();
   json["alpha"] = {{"value", alpha}, {"source", alpha_source}};
+  json["duration"] = base.simulation.duration;
+  if (!warnings.empty()) json["warnings"] = warnings;
   if (!temporary) {
     RegionReportContext context;
     context.base = &base;
@@ -206,12 +227,18 @@ int run(const RegionFlags& f) {
     context.points = points;
     context.settings = settings;
     context.command = commandLine(f);
+    context.warnings = warnings;
     const auto figures = writeRegionReport(out, result, context);
+    if (interruptRequested()) {  // during the figures: the points are all kept, the report is not whole
+      std::cerr << "region: interrupted while rendering the figures; every point is kept in " << journal.path()
+                << "\nregion: write the report again with the same command and --resume " << out << "\n";
+      return 130;
+    }
     for (const auto& fig : figures)
       if (!fig.rendered) std::cerr << "region: " << fig.name << ": " << fig.error << "\n";
-    std::ofstream(out + "/region.json") << json.dump(2) << "\n";  // with α
+    writeFileAtomically(out + "/region.json", jsonText(json) + "\n");  // with α
     json["report"] = out + "/report.html";
-    if (!f.quiet) std::cerr << "region: wrote " << out << "/report.html, report.md, region.json, samples.csv and figures\n";
+    if (!quiet) std::cerr << "region: wrote " << out << "/report.html, report.md, region.json, samples.csv and figures\n";
   } else {
     std::error_code ec;
     std::filesystem::remove_all(out, ec);
@@ -230,7 +257,8 @@ const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
   addGainFlags(sub, flags->gains, true);
   sub->add_option("--q0", flags->q0, "initial link position, at rest [rad]")->required();
   sub->add_option("--qd", flags->qd, "desired link position q_d [rad]")->required();
-  sub->add_option("--duration", flags->duration, "simulation horizon [s] (default 12)");
+  sub->add_option("--duration", flags->duration,
+                  "simulation horizon [s] (default max(12, 8 T + 2 T): room for 8 updates before t_c)");
   sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
   sub->add_option("--torque-limit", flags->torque_limit, "largest |u_j| the motors give [Nm]");
   sub->add_option("--model", flags->model, "reduced|complete (default reduced)");
@@ -241,7 +269,7 @@ const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--point", flags->points, "X,Y: also show the time response there (repeatable)");
   sub->add_option("--resume", flags->resume, "continue the interrupted run whose journal is in DIR");
   sub->add_flag("--no-simulation", flags->no_simulation, "only the theory and static verdicts (fast)");
-  sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
+  addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});

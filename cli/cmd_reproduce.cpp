@@ -5,12 +5,14 @@
 #include "model/input_error.hpp"
 #include "reports/interrupt.hpp"
 #include "reports/reproduce.hpp"
+#include "tuner/thread_pool.hpp"
 
 namespace ejtune::cli {
 namespace {
 
 struct ReproduceFlags {
   OutputFlags output;
+  ProgressFlags progress;
   int threads = 2;
 };
 
@@ -18,10 +20,11 @@ int run(const ReproduceFlags& f) {
   if (f.threads < 1) throw InputError("--threads", 0, "--threads", "must be at least 1");
   const std::string out = prepareOutDir(f.output);
   ReproduceOptions options;
-  options.threads = f.threads;
+  options.threads = static_cast<int>(clampThreads(static_cast<unsigned>(f.threads), "--threads"));
   options.record_series = true;  // the last-period measures need the series, figures or not
   options.cancel = &installInterruptFlag();
-  std::cerr << "reproduce: running the 5 seed scenarios (iterative and PD) on " << f.threads << " threads\n";
+  if (f.progress.show(true))
+    std::cerr << "reproduce: running the 5 seed scenarios (iterative and PD) on " << options.threads << " threads\n";
   const ReproduceResult result = reproduceSeedScenarios(options);
   if (result.interrupted) {
     std::cerr << "reproduce: interrupted; nothing written\n";
@@ -30,6 +33,12 @@ int run(const ReproduceFlags& f) {
   nlohmann::json json = result.toJson();
   if (!out.empty()) {
     const auto figures = writeReproduceReport(result, out);
+    if (interruptRequested()) {
+      std::cerr << "reproduce: interrupted while rendering the figures; the scenario JSON files and the figures "
+                   "rendered so far are in "
+                << out << "\n";
+      return 130;
+    }
     int rendered = 0;
     for (const auto& fig : figures) {
       rendered += fig.rendered;
@@ -48,6 +57,7 @@ const Registrar registrar({90, [](CLI::App& app) -> std::function<int()> {
   auto flags = std::make_shared<ReproduceFlags>();
   CLI::App* sub = app.add_subcommand("reproduce", "re-run the seed report's five simulations with its figures");
   sub->add_option("--threads", flags->threads, "simulations run in parallel (default 2)");
+  addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});

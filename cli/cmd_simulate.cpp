@@ -1,4 +1,5 @@
 // ejtune simulate: one closed-loop run (SPEC §2, §8).
+#include <chrono>
 #include <fstream>
 #include <iostream>
 
@@ -9,17 +10,24 @@
 #include "analysis/simulator.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
 #include "reports/simulation_report.hpp"
 
 namespace ejtune::cli {
 namespace {
+
+/// The wall-clock budget of one `simulate` run [s]: the seed runs take ~10 ms, a 240-s horizon on
+/// the iiwa well under a second; two minutes only ends what would otherwise look like a hang.
+constexpr double kSimulateMaxSeconds = 120.0;
 
 struct SimulateFlags {
   ArmFlags arm;
   GainFlags gains;
   RunFlags run;
   OutputFlags output;
-  std::string rtol, atol;
+  ProgressFlags progress;
+  std::string rtol, atol, max_steps, max_seconds;
 };
 
 std::unique_ptr<Controller> makeController(const std::string& kind, const GainSet& set,
@@ -50,6 +58,13 @@ int run(const SimulateFlags& f) {
   if (!(options.relative_tolerance > 0)) throw InputError("--rtol", 0, "--rtol", "must be positive");
   if (!(options.absolute_tolerance > 0)) throw InputError("--atol", 0, "--atol", "must be positive");
   if (!f.run.torque_limit.empty()) options.torque_limit = parseTorqueLimit(f.run.torque_limit, n);
+  // Budgets: a stiff or endless run ends as a reported result ("step budget reached at t = ..."), not a hang.
+  options.max_seconds = positiveScalarFlag(f.max_seconds, "--max-seconds", kSimulateMaxSeconds);
+  if (!f.max_steps.empty()) {
+    const double steps = parseScalarFlag(f.max_steps, "--max-steps");
+    if (!(steps >= 1) || steps > 1e12) throw InputError("--max-steps", 0, "--max-steps", "must be in [1, 1e12]");
+    options.max_steps = static_cast<long>(steps);
+  }
   const Eigen::VectorXd ki = f.run.ki.empty() ? Eigen::VectorXd(0.5 * set.gains.kp / set.gains.beta)
                                               : parseVectorFlag(f.run.ki, n, "--ki");
   if ((ki.array() < 0).any()) throw InputError("--ki", 0, "--ki", "K_I must be non-negative");
@@ -58,12 +73,17 @@ int run(const SimulateFlags& f) {
   const std::string out = prepareOutDir(f.output);
   options.record_series = !out.empty();
 
+  const auto started = std::chrono::steady_clock::now();
   const SimulationResult result = simulate(plant, *controller, plant.restingState(q0), qd, options);
+  if (f.progress.show(false))
+    std::cerr << "simulate: " << result.steps << " steps in "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() << " s\n";
+  if (!result.stop_reason.empty()) std::cerr << "simulate: note: " << result.stop_reason << "\n";
 
   nlohmann::json json = result.toJson();
   if (!out.empty()) {
     result.series.writeCsv(out + "/timeseries.csv", qd);
-    std::ofstream(out + "/summary.json") << json.dump(2) << "\n";
+    writeFileAtomically(out + "/summary.json", jsonText(json) + "\n");
     for (const auto& fig : writeSimulationReport(out, result, plant, qd, "ejtune simulate " + f.arm.path))
       if (!fig.rendered) std::cerr << "simulate: " << fig.name << ": " << fig.error << "\n";
     std::cerr << "simulate: wrote " << out << "/timeseries.csv, summary.json, figures and report.html\n";
@@ -80,6 +100,9 @@ const Registrar registrar({30, [](CLI::App& app) -> std::function<int()> {
   addRunFlags(sub, flags->run);
   sub->add_option("--rtol", flags->rtol, "integrator relative tolerance (default 1e-9)");
   sub->add_option("--atol", flags->atol, "integrator absolute tolerance (default 1e-9)");
+  sub->add_option("--max-steps", flags->max_steps, "integration step budget (default 2e7); the run ends there, said so");
+  sub->add_option("--max-seconds", flags->max_seconds, "wall-clock budget [s] (default 120); the run ends there, said so");
+  addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});

@@ -1,11 +1,16 @@
 // ejtune tune: gains that converge fastest on a scenario set (SPEC §5, §8): Ipopt on a smooth
 // surrogate, NLopt on the simulated worst case, then verification on held-out scenarios too.
 // Strict and infeasible: exit 3 with the reason.
+#include <csignal>
 #include <fstream>
 #include <iostream>
 
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
+#include "reports/interrupt.hpp"
+#include "tuner/thread_pool.hpp"
 #include "tuner/tuner.hpp"
 
 namespace ejtune::cli {
@@ -22,8 +27,13 @@ struct TuneFlags {
   long evaluations = 900;
   std::string time_budget, max_horizon;
   unsigned threads = 0;
-  bool quiet = false, no_global = false;
+  bool no_global = false;
+  ProgressFlags progress;
 };
+
+/// Tuning simulates every tuning scenario for each of hundreds of candidates, and verifies every
+/// held-out one over a long horizon: more than this many is a budget error, not a day-long run.
+constexpr int kMaxTuneScenarios = 100;
 
 int run(const TuneFlags& f) {
   const Arm arm = loadArm(f.arm);
@@ -48,25 +58,46 @@ int run(const TuneFlags& f) {
   if (!f.min_dwell_range.empty()) options.bounds.min_dwell = parseRange(f.min_dwell_range, "--min-dwell-range");
   resolveBounds(options.bounds, arm.drives.stiffness, arm.drives.rotor_inertia);  // checks them now
   if (f.holdout < 0) throw InputError("--holdout", 0, "--holdout", "must be non-negative");
+  if (f.holdout > kMaxTuneScenarios)
+    throw InputError("--holdout", 0, "--holdout", "at most " + std::to_string(kMaxTuneScenarios) +
+                                                      " held-out scenarios (each is a full verification run)");
+  if (f.scenario.random && *f.scenario.random > kMaxTuneScenarios)
+    throw InputError("--random", 0, "--random", "tune takes at most " + std::to_string(kMaxTuneScenarios) +
+                                                    " scenarios (each is simulated for every candidate); verify takes more");
   if (f.evaluations < 1) throw InputError("--evaluations", 0, "--evaluations", "must be at least 1");
   options.stage2_evaluations = f.evaluations;
   options.stage2_cpu_seconds = positiveScalarFlag(f.time_budget, "--time-budget", options.stage2_cpu_seconds);
   options.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.max_horizon);
-  options.threads = f.threads;
+  options.threads = clampThreads(f.threads, "--threads");
   options.global = !f.no_global;
-  options.progress = !f.quiet;
+  options.progress = f.progress.show(true);
 
   const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
   const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.scenario.seed);
   const std::string out = prepareOutDir(f.output);
 
+  // Ctrl-C: the tuner has no stopping point between its stages, so the run ends at once, says
+  // so, and writes nothing (--out stays as it was: every output is written only at the end).
+  static std::string interrupt_json;
+  if (f.output.json)
+    interrupt_json = jsonText({{"error",
+                                {{"message", "tune: interrupted (Ctrl-C) before the gains were found; nothing written"},
+                                 {"file", nullptr},
+                                 {"line", nullptr},
+                                 {"field", nullptr}}},
+                               {"exit", 130}}) +
+                     "\n";
+  installInterruptExit("\ntune: interrupted (Ctrl-C) before the gains were found; nothing was written"
+                       " (the stages finished so far are the lines above)\n",
+                       interrupt_json.c_str());
   const TuneResult result = tune(arm, scenarios, held_out, options);
+  std::signal(SIGINT, SIG_DFL);  // the result is complete: writing it is not cut short by the message
   const nlohmann::json json = result.toJson();
   emit(f.output, json, result.fullReport());
   if (!result.feasible) throw NoSolution(result.reason);
   if (!out.empty()) {
     writeGainSet(out + "/gains.yaml", result.gains);
-    std::ofstream(out + "/tune.json") << json.dump(2) << "\n";
+    writeFileAtomically(out + "/tune.json", jsonText(json) + "\n");
     writeScenarioFile(out + "/scenarios.yaml", scenarios);
     if (!held_out.empty()) writeScenarioFile(out + "/held_out.yaml", held_out);
     std::cerr << "tune: wrote " << out << "/gains.yaml, tune.json, scenarios.yaml"
@@ -97,10 +128,10 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--min-dwell-range", flags->min_dwell_range, "minimum dwell range [s] (default 0.1:3)");
   sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 900)");
   sub->add_option("--time-budget", flags->time_budget, "stage 2's budget in CPU seconds, all threads (default 56, ≈ 28 s on 2 cores)");
-  sub->add_option("--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
+  sub->add_option("--duration,--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
   sub->add_flag("--no-global", flags->no_global, "stage 2 with driver A only (no second basin, no CRS2 global search)");
-  sub->add_flag("--quiet", flags->quiet, "no progress on stderr");
+  addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});

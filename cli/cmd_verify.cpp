@@ -5,6 +5,9 @@
 
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "model/output_file.hpp"
+#include "tuner/thread_pool.hpp"
 #include "tuner/verification.hpp"
 
 namespace ejtune::cli {
@@ -17,7 +20,7 @@ struct VerifyFlags {
   ScenarioFlags scenario;
   std::string tol, torque_limit, model = "reduced", max_horizon;
   unsigned threads = 0;
-  bool progress = false;
+  ProgressFlags progress;
 };
 
 int run(const VerifyFlags& f) {
@@ -27,18 +30,18 @@ int run(const VerifyFlags& f) {
   const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
 
   VerificationOptions options;
-  options.progress = f.progress;
+  options.progress = f.progress.show(false);
   options.run.tolerance = positiveScalarFlag(f.tol, "--tol", options.run.tolerance);
   if (!f.torque_limit.empty()) options.run.torque_limit = parseTorqueLimit(f.torque_limit, n);
-  options.run.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.run.max_horizon);
+  options.run.max_horizon = positiveScalarFlag(f.max_horizon, "--duration", options.run.max_horizon);
   const ElasticJointPlant plant(arm, parseDriveModel(f.model));
   const std::string out = prepareOutDir(f.output);
 
-  ThreadPool pool(f.threads);
+  ThreadPool pool(clampThreads(f.threads, "--threads"));
   const VerificationResult result = verifyGains(plant, set, scenarios, {}, options, pool);
   const nlohmann::json json = result.toJson();
   if (!out.empty()) {
-    std::ofstream(out + "/verification.json") << json.dump(2) << "\n";
+    writeFileAtomically(out + "/verification.json", jsonText(json) + "\n");
     writeScenarioFile(out + "/scenarios.yaml", scenarios);
     std::cerr << "verify: wrote " << out << "/verification.json and scenarios.yaml\n";
   }
@@ -56,9 +59,9 @@ const Registrar registrar({50, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");
   sub->add_option("--torque-limit", flags->torque_limit, "largest |u_j| the motors give, L1,..,LN [Nm]");
   sub->add_option("--model", flags->model, "reduced|complete (default reduced)");
-  sub->add_option("--max-horizon", flags->max_horizon, "longest simulated horizon per scenario [s] (default 240)");
+  sub->add_option("--duration,--max-horizon", flags->max_horizon, "longest simulated horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
-  sub->add_flag("--progress", flags->progress, "one line per scenario on stderr");
+  addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
 }});

@@ -7,6 +7,7 @@
 #include "model/arm_file.hpp"
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
 
 namespace ejtune::cli {
 
@@ -17,7 +18,7 @@ void addOutputFlags(CLI::App* sub, OutputFlags& flags) {
 
 void emit(const OutputFlags& flags, const nlohmann::json& json, const std::string& text) {
   if (flags.json)
-    std::cout << json.dump(2) << std::endl;
+    std::cout << jsonText(json) << std::endl;
   else
     std::cout << text << std::endl;
 }
@@ -30,6 +31,13 @@ std::string prepareOutDir(const OutputFlags& flags) {
   return flags.out_dir;
 }
 
+void addProgressFlags(CLI::App* sub, ProgressFlags& flags) {
+  sub->add_flag("--progress", flags.progress, "progress lines on stderr");
+  sub->add_flag("--quiet", flags.quiet, "no progress on stderr (wins over --progress)");
+}
+
+bool ProgressFlags::show(bool by_default) const { return !quiet && (progress || by_default); }
+
 void addArmFlags(CLI::App* sub, ArmFlags& flags) {
   sub->add_option("ARM", flags.path, "arm file (YAML, SPEC §9)")->required();
   sub->add_option("--stiffness", flags.stiffness, "joint stiffness K1,K2,... [Nm/rad], overrides the arm file");
@@ -41,6 +49,10 @@ Arm loadArm(const ArmFlags& flags) {
     const Eigen::VectorXd K = parseVectorFlag(flags.stiffness, arm.dof(), "--stiffness");
     for (int i = 0; i < K.size(); ++i)
       if (!(K[i] > 0.0)) throw InputError("--stiffness", 0, "--stiffness", "every stiffness must be positive");
+      else if (K[i] > kLargestStiffness)
+        throw InputError("--stiffness", 0, "--stiffness",
+                         "at most 1e9 Nm/rad: stiffer than any gear, the joint is rigid, and its elastic mode would "
+                         "need more integration steps than any budget");
     arm = arm.withStiffness(K);
   }
   return arm;
@@ -133,6 +145,10 @@ GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
   if (!flags.min_dwell.empty()) set.trigger.min_dwell = parseScalarFlag(flags.min_dwell, "--min-dwell");
   if (!flags.ramp.empty()) set.ramp = parseScalarFlag(flags.ramp, "--ramp");
   if (!(set.trigger.period > 0)) throw InputError("--period", 0, "--period", "must be positive");
+  if (!flags.period.empty() && set.trigger.period < kShortestPeriod)
+    throw InputError("--period", 0, "--period",
+                     "must be at least 0.001 s (one servo cycle); shorter periods are below what the simulation "
+                     "resolves and would need a step per period");
   if (!(set.trigger.threshold > 0)) throw InputError("--threshold", 0, "--threshold", "must be positive");
   if (!(set.trigger.min_dwell >= 0)) throw InputError("--min-dwell", 0, "--min-dwell", "must be non-negative");
   if (!(set.ramp >= 0)) throw InputError("--ramp", 0, "--ramp", "must be non-negative");

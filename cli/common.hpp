@@ -30,6 +30,17 @@ void emit(const OutputFlags& flags, const nlohmann::json& json, const std::strin
 /// Creates --out DIR (and parents) once all input has been checked; returns it ("" if none).
 std::string prepareOutDir(const OutputFlags& flags);
 
+/// --progress and --quiet, on every subcommand (each has its own default).
+struct ProgressFlags {
+  bool progress = false, quiet = false;
+  /// Whether to print progress: --quiet wins, then --progress, then the subcommand's default.
+  bool show(bool by_default) const;
+};
+void addProgressFlags(CLI::App* sub, ProgressFlags& flags);
+
+/// The stiffest joint accepted from --stiffness [Nm/rad] (real gears: 1e3..1e7).
+inline constexpr double kLargestStiffness = 1e9;
+
 struct ArmFlags {
   std::string path;       ///< ARM, positional
   std::string stiffness;  ///< --stiffness K1,K2,...

@@ -1,20 +1,47 @@
 // ejtune: the command line. A thin layer: it parses flags into options, runs the analysis and
-// prints the result (SPEC §8). Errors in the user's input exit 2 before anything is written.
+// prints the result (SPEC §8). Errors in the user's input exit 2 before anything is written;
+// under --json every error is also a JSON object on stdout (cli/error_report.hpp).
 #include <algorithm>
 #include <iostream>
+#include <new>
 
+#include "cli/error_report.hpp"
+#include "cli/flag_values.hpp"
 #include "cli/subcommand.hpp"
 #include "model/input_error.hpp"
+#include "model/output_file.hpp"
 
 namespace ejtune::cli {
 std::vector<Subcommand>& subcommands() {
   static std::vector<Subcommand> list;
   return list;
 }
+
+namespace {
+
+ErrorReport plain(const std::string& message) {
+  ErrorReport r;
+  r.message = message;
+  return r;
+}
+
+ErrorReport fromInputError(const ejtune::InputError& e) {
+  ErrorReport r;
+  r.message = e.what();
+  // A flag is named where a file would be (InputError("--kp", 0, "--kp", ...)).
+  if (!e.where().empty() && e.where()[0] == '-') r.flag = e.where();
+  else r.file = e.where();
+  r.line = e.line();
+  r.field = e.field();
+  return r;
+}
+
+}  // namespace
 }  // namespace ejtune::cli
 
 int main(int argc, char** argv) {
   using namespace ejtune::cli;
+  const bool json = jsonRequested(argc, argv);
   CLI::App app{"ejtune: iterative gravity learning for elastic-joint robots"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ejtune 0.1.0");
@@ -27,24 +54,35 @@ int main(int argc, char** argv) {
     auto all = app.get_subcommands({});
     if (all.size() > before) runs.emplace_back(all.back(), std::move(run));
   }
+  for (auto& [sub, run] : runs) refuseFlagsAsValues(sub);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kSuccess : kBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // CLI11's own text ("run with --help"), and the JSON object when asked for.
+    ErrorReport r;
+    r.message = e.what();
+    reportError(r, kBadInput, json, "");
+    std::cerr << "Run with --help for more information.\n";
+    return kBadInput;
   }
   try {
     for (auto& [sub, run] : runs)
       if (sub->parsed()) return run();
     return kBadInput;
   } catch (const ejtune::InputError& e) {
-    std::cerr << "ejtune: " << e.what() << "\n";
-    return kBadInput;
+    return reportError(fromInputError(e), kBadInput, json, "");
   } catch (const NoSolution& e) {
-    std::cerr << "ejtune: no solution: " << e.what() << "\n";
-    return kNoSolution;
+    // The subcommand has printed its result (JSON too): it says why there is no solution.
+    return reportError(plain(e.what()), kNoSolution, false, "no solution: ");
+  } catch (const ejtune::OutputError& e) {
+    // Not the user's input and not a bug: the file system refused (full, missing, limited).
+    ErrorReport r = plain(e.what());
+    r.file = e.path();
+    return reportError(r, kInternalError, json, "");
+  } catch (const std::bad_alloc&) {
+    return reportError(plain("out of memory"), kInternalError, json, "internal error: ");
   } catch (const std::exception& e) {
-    std::cerr << "ejtune: internal error: " << e.what() << "\n";
-    return kInternalError;
+    return reportError(plain(e.what()), kInternalError, json, "internal error: ");
   }
 }

@@ -10,7 +10,8 @@ expect_bad() {  # expect_bad FLAG-NAMED-IN-MESSAGE ARGS...
   "$ejtune" check "$@" --out "$tmp/out" --json >"$tmp/stdout" 2>"$tmp/stderr"
   local rc=$?
   [ "$rc" -eq 2 ] || { echo "expected exit 2, got $rc for: $*"; cat "$tmp/stderr"; exit 1; }
-  [ ! -s "$tmp/stdout" ] || { echo "stdout not empty for: $*"; exit 1; }
+  # Under --json the only thing on stdout is the error object (issue 15).
+  python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); sys.exit(0 if j["exit"] == 2 and "message" in j["error"] else 1)' "$tmp/stdout" || { echo "stdout is not one JSON error object for: $*"; exit 1; }
   [ ! -e "$tmp/out" ] || { echo "--out created for: $*"; exit 1; }
   grep -q -- "$named" "$tmp/stderr" || { echo "message does not name $named: $(cat "$tmp/stderr")"; exit 1; }
 }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `ejtune simulate` on bad input (SPEC §8, §9): exit 2, a message on stderr naming the file
-# (or flag), the line and the field, nothing on stdout, nothing created under --out DIR.
+# (or flag), the line and the field, under --json one JSON error object on stdout, nothing created under --out DIR.
 # Usage: simulate_bad_input.sh EJTUNE SOURCE_DIR
 set -uo pipefail
 EJTUNE="$1"
@@ -23,7 +23,8 @@ expect_bad() {
   local rc=$?
   local why=""
   [[ $rc -eq 2 ]] || why+=" exit $rc (want 2);"
-  [[ -s "$WORK/stdout" ]] && why+=" stdout not empty;"
+  # Under --json the only thing on stdout is the error object (issue 15).
+  python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); sys.exit(0 if j["exit"] == 2 and "message" in j["error"] else 1)' "$WORK/stdout" || why+=" stdout is not one JSON error object;"
   [[ -e "$out" ]] && why+=" --out DIR was created;"
   [[ -s "$WORK/stderr" ]] || why+=" no message on stderr;"
   local p

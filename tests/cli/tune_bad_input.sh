@@ -16,7 +16,8 @@ expect_bad() {  # expect_bad WHAT-THE-MESSAGE-NAMES ARGS...
   set -e
   [[ $code == 2 ]] || { echo "FAIL: tune $* exited $code, not 2"; cat "$work/stderr"; exit 1; }
   grep -qF -- "$names" "$work/stderr" || { echo "FAIL: tune $*: message lacks '$names': $(cat "$work/stderr")"; exit 1; }
-  [[ ! -s "$work/stdout" ]] || { echo "FAIL: tune $* printed on stdout"; exit 1; }
+  # Under --json the only thing on stdout is the error object (issue 15).
+  python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); sys.exit(0 if j["exit"] == 2 and "message" in j["error"] else 1)' "$work/stdout" || { echo "FAIL: tune $*: stdout is not one JSON error object"; exit 1; }
   [[ ! -e "$work/out" ]] || { echo "FAIL: tune $* created --out"; exit 1; }
 }
 
