@@ -48,6 +48,16 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # GCC 12 -Wrestrict: false positives in std::string
 
+# AddressSanitizer + UndefinedBehaviorSanitizer over everything (ejtune, plug-ins, tests): for
+# scripts/sanitize.sh, which builds in build-sanitize/ and runs the suite with the suppressions
+# in tests/sanitize/. Not part of .ci/run (a full build takes about an hour on two cores).
+option(EJTUNE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(EJTUNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  set(EJTUNE_STATIC_CXX_RUNTIME OFF CACHE BOOL "the sanitizers' runtimes need the shared libstdc++" FORCE)
+endif()
+
 # One static library per layer; each links only the layers before it (STYLE.md).
 function(ejtune_layer name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
