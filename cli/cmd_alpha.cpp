@@ -75,7 +75,10 @@ int run(const AlphaFlags& f) {
   if (options.box_bound == AlphaOptions::BoxBound::planar_structure && !arm.planar())
     throw InputError("--bound", 0, "--bound", "planar needs a planar arm");
   const std::string out = prepareOutDir(f.output);
+  endRunOnInterrupt("alpha", f.output, "before the bracket was final; nothing was written (--max-seconds ends it early "
+                                       "with the bracket reached)");
   const AlphaResult result = computeAlpha(arm, options);
+  restoreInterrupt();
   const nlohmann::json json = {{"alpha", result.toJson()}};
   if (!out.empty()) writeFileAtomically(out + "/alpha.json", jsonText(json) + "\n");
   emit(f.output, json, result.fullReport());

@@ -69,7 +69,9 @@ int run(const CheckFlags& f) {
   options.alpha_options.progress = f.progress.show(false);
   const std::string out = prepareOutDir(f.output);
 
+  endRunOnInterrupt("check", f.output, "before the checks were done; nothing was written");
   const CheckResult result = runCheck(arm, set.gains, options);
+  restoreInterrupt();
   const nlohmann::json json = result.toJson();
   if (!out.empty()) {
     writeFileAtomically(out + "/check.json", jsonText(json) + "\n");

@@ -22,6 +22,9 @@
 namespace ejtune::cli {
 namespace {
 
+/// Wall-clock budget of one simulated point [s]; a point takes milliseconds to a second.
+constexpr double kRegionRunSeconds = 120.0;
+
 struct RegionFlags {
   ArmFlags arm;
   GainFlags gains;
@@ -108,6 +111,7 @@ int run(const RegionFlags& f) {
   base.q_desired = parseVectorFlag(f.qd, n, "--qd");
   base.simulation.duration = positiveScalarFlag(f.duration, "--duration", base.simulation.duration);
   base.simulation.tolerance = positiveScalarFlag(f.tol, "--tol", base.simulation.tolerance);
+  base.simulation.max_seconds = kRegionRunSeconds;  // a stiff point ends as a stopped run, not a hang
   if (!f.torque_limit.empty()) base.simulation.torque_limit = parseTorqueLimit(f.torque_limit, n);
   base.model = parseDriveModel(f.model);
   const ElasticJointPlant check_model(base.arm, base.model);  // the complete model needs a planar arm

@@ -74,7 +74,9 @@ int run(const SimulateFlags& f) {
   options.record_series = !out.empty();
 
   const auto started = std::chrono::steady_clock::now();
+  endRunOnInterrupt("simulate", f.output, "before the horizon; nothing was written");
   const SimulationResult result = simulate(plant, *controller, plant.restingState(q0), qd, options);
+  restoreInterrupt();
   if (f.progress.show(false))
     std::cerr << "simulate: " << result.steps << " steps in "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() << " s\n";

@@ -1,7 +1,6 @@
 // ejtune tune: gains that converge fastest on a scenario set (SPEC §5, §8): Ipopt on a smooth
 // surrogate, NLopt on the simulated worst case, then verification on held-out scenarios too.
 // Strict and infeasible: exit 3 with the reason.
-#include <csignal>
 #include <fstream>
 #include <iostream>
 
@@ -9,7 +8,6 @@
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
-#include "reports/interrupt.hpp"
 #include "tuner/thread_pool.hpp"
 #include "tuner/tuner.hpp"
 
@@ -78,20 +76,11 @@ int run(const TuneFlags& f) {
 
   // Ctrl-C: the tuner has no stopping point between its stages, so the run ends at once, says
   // so, and writes nothing (--out stays as it was: every output is written only at the end).
-  static std::string interrupt_json;
-  if (f.output.json)
-    interrupt_json = jsonText({{"error",
-                                {{"message", "tune: interrupted (Ctrl-C) before the gains were found; nothing written"},
-                                 {"file", nullptr},
-                                 {"line", nullptr},
-                                 {"field", nullptr}}},
-                               {"exit", 130}}) +
-                     "\n";
-  installInterruptExit("\ntune: interrupted (Ctrl-C) before the gains were found; nothing was written"
-                       " (the stages finished so far are the lines above)\n",
-                       interrupt_json.c_str());
+  endRunOnInterrupt("tune", f.output,
+                    "before the gains were found; nothing was written (the stages finished so far are the "
+                    "progress lines above)");
   const TuneResult result = tune(arm, scenarios, held_out, options);
-  std::signal(SIGINT, SIG_DFL);  // the result is complete: writing it is not cut short by the message
+  restoreInterrupt();  // the result is complete: writing it is not cut short by the message
   const nlohmann::json json = result.toJson();
   emit(f.output, json, result.fullReport());
   if (!result.feasible) throw NoSolution(result.reason);

@@ -38,7 +38,9 @@ int run(const VerifyFlags& f) {
   const std::string out = prepareOutDir(f.output);
 
   ThreadPool pool(clampThreads(f.threads, "--threads"));
+  endRunOnInterrupt("verify", f.output, "before every scenario was run; nothing was written");
   const VerificationResult result = verifyGains(plant, set, scenarios, {}, options, pool);
+  restoreInterrupt();
   const nlohmann::json json = result.toJson();
   if (!out.empty()) {
     writeFileAtomically(out + "/verification.json", jsonText(json) + "\n");

@@ -1,6 +1,7 @@
 #include "cli/common.hpp"
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -8,6 +9,7 @@
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
+#include "reports/interrupt.hpp"
 
 namespace ejtune::cli {
 
@@ -22,6 +24,23 @@ void emit(const OutputFlags& flags, const nlohmann::json& json, const std::strin
   else
     std::cout << text << std::endl;
 }
+
+void endRunOnInterrupt(const std::string& subcommand, const OutputFlags& flags, const std::string& what) {
+  // The handler may only write fixed text: both strings are made now and live as long as the process.
+  static std::string message, json;
+  message = "\n" + subcommand + ": interrupted (Ctrl-C) " + what + "\n";
+  json = flags.json ? jsonText({{"error",
+                                 {{"message", subcommand + ": interrupted (Ctrl-C) " + what},
+                                  {"file", nullptr},
+                                  {"line", nullptr},
+                                  {"field", nullptr}}},
+                                {"exit", 130}}) +
+                          "\n"
+                    : "";
+  installInterruptExit(message.c_str(), json.c_str());
+}
+
+void restoreInterrupt() { std::signal(SIGINT, SIG_DFL); }
 
 std::string prepareOutDir(const OutputFlags& flags) {
   if (flags.out_dir.empty()) return "";

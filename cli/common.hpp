@@ -27,6 +27,12 @@ void addOutputFlags(CLI::App* sub, OutputFlags& flags);
 /// Prints the result: JSON on stdout with --json, else the human-readable text.
 void emit(const OutputFlags& flags, const nlohmann::json& json, const std::string& text);
 
+/// Ctrl-C for a run that writes nothing until it ends (simulate, check, alpha, verify, tune): the
+/// process ends at once with status 130 and "<subcommand>: interrupted (Ctrl-C) <what>" on stderr,
+/// and under --json the error object on stdout. Call restoreInterrupt() before writing results.
+void endRunOnInterrupt(const std::string& subcommand, const OutputFlags& flags, const std::string& what);
+void restoreInterrupt();
+
 /// Creates --out DIR (and parents) once all input has been checked; returns it ("" if none).
 std::string prepareOutDir(const OutputFlags& flags);
 

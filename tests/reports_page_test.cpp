@@ -118,9 +118,20 @@ TEST(ReportsPage, HtmlIsSelfContainedAndMarkdownLinksTheSvg) {
   EXPECT_EQ(html.find("src=\"line"), std::string::npos);  // nothing loaded from beside the page
   EXPECT_EQ(html.find("http"), std::string::npos);
   const std::string md = page.markdown();
-  EXPECT_NE(md.find("# A <report>"), std::string::npos);
+  // Markdown passes inline HTML through: user text is escaped there too (issue 15).
+  EXPECT_NE(md.find("# A &lt;report&gt;"), std::string::npos);
+  EXPECT_EQ(md.find("<report>"), std::string::npos);
   EXPECT_NE(md.find("| a | b\\|c |"), std::string::npos);
   EXPECT_NE(md.find("![a straight line](line.svg)"), std::string::npos);
+}
+
+TEST(ReportsPage, UserTextCannotBreakAMarkdownTableOrFence) {
+  ReportPage page("arm");
+  page.table({"key", "value"}, {{"name", "two\nlines | <b>"}});
+  page.code("a ``` inside");
+  const std::string md = page.markdown();
+  EXPECT_NE(md.find("| name | two lines \\| &lt;b&gt; |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("````\na ``` inside\n````"), std::string::npos) << md;  // a longer fence
 }
 
 }  // namespace

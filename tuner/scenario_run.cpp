@@ -20,6 +20,7 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
   options.cancel = settings.cancel;
   options.stop_when_converged = settings.stop_when_converged;
   options.converge_by = settings.converge_by;
+  options.max_seconds = settings.max_seconds;
   const double window = settleWindow(set.trigger, true);
   const Eigen::VectorXd x0 = plant.restingState(scenario.q0);
 

@@ -29,6 +29,9 @@ struct RunSettings {
   bool stop_when_converged = false; ///< end each run once converged is decided (SimulationOptions)
   double converge_by = std::numeric_limits<double>::infinity();  ///< SimulationOptions::converge_by
   const std::atomic<bool>* cancel = nullptr;
+  /// Wall-clock budget of one run [s] (issue 15): a stiff plant (K = 1e12) ends as a stopped run,
+  /// not an hours-long verification; real runs take well under a second.
+  double max_seconds = 120.0;
 };
 
 struct ScenarioOutcome {
