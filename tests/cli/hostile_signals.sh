@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Ctrl-C during `tune` and `verify` (issue 15): exit 130 (never 0, never a silent kill), a message that says what
+# Ctrl-C during `tune`, `verify` and region's figures (issue 15): exit 130 (never 0, never a silent kill), a message that says what
 # happened and that nothing was written, under --json a JSON object on stdout, and no half output.
 # Usage: hostile_signals.sh EJTUNE SOURCE_DIR
 set -uo pipefail
@@ -36,5 +36,28 @@ rc=$?
 grep -qF "verify: interrupted (Ctrl-C)" "$WORK/stderr" || fail "verify: no message on stderr: $(tail -3 "$WORK/stderr")"
 expect_json "verify Ctrl-C: JSON exit" 'j["exit"]' 130
 [[ -e "$WORK/verify/verification.json" ]] && fail "verification.json written by an interrupted verify"
+
+# Ctrl-C while region renders its figures: a gnuplot that takes 3 s stands in for a slow one, and
+# the whole process group gets the SIGINT, as from a terminal. Exit 130 and what is kept, never 0.
+mkdir -p "$WORK/bin"
+printf '#!/bin/sh\nsleep 3\nexec gnuplot "$@"\n' > "$WORK/bin/gnuplot"
+chmod +x "$WORK/bin/gnuplot"
+PATH="$WORK/bin:/usr/bin:/bin" setsid "$EJTUNE" region "$SRC/arms/seed-3r.yaml" --x kp_scale:0.5:1.5 \
+  --y kd_scale:0.5:1.5 --kp 600,500,400 --kd 200 --beta 0.47 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --alpha 339.44 \
+  --no-simulation --resolution 5 --coarse 3 --quiet --out "$WORK/region" > "$WORK/stdout" 2> "$WORK/stderr" &
+pid=$!
+for _ in $(seq 1 600); do  # until the slow gnuplot runs (at most 60 s)
+  pgrep -f "$WORK/bin/gnuplot" > /dev/null && break
+  sleep 0.1
+done
+pgrep -f "$WORK/bin/gnuplot" > /dev/null || fail "region never started gnuplot"
+kill -INT -- "-$pid"
+timeout 60 tail --pid="$pid" -f /dev/null || fail "region did not end within 60 s of Ctrl-C"
+wait "$pid"
+rc=$?
+[[ $rc -eq 130 ]] || fail "Ctrl-C while region renders figures: exit $rc (want 130)"
+grep -qF "region: interrupted while rendering the figures" "$WORK/stderr" ||
+  fail "region: no message: $(tail -3 "$WORK/stderr")"
+[[ -s "$WORK/region/points.jsonl" ]] || fail "region: the journal of finished points is not kept"
 
 finish
