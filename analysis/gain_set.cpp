@@ -43,7 +43,8 @@ GainSet readGainSet(const std::string& path, int n) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, "", "not valid YAML (the line is as close as the parser gets): " + e.msg);
+    throw InputError(path, e.mark.line + 1, "",
+                     "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
   }
   if (!root.IsMap()) throw InputError(path, 1, "", "a gains file must be a YAML mapping");
   const std::set<std::string> allowed = {"kp", "kd", "beta", "gamma", "trigger", "period",

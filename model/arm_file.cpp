@@ -183,7 +183,8 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "", "not valid YAML: " + e.msg);
+    throw InputError(path, e.mark.line + 1, "",
+                     "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
   }
   if (!root.IsMap()) throw InputError(path, 1, "", "an arm file must be a YAML mapping (SPEC §9)");
   r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints"});

@@ -45,7 +45,8 @@ std::vector<Scenario> readScenarioFile(const std::string& path, int n) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, "", "not valid YAML (the line is as close as the parser gets): " + e.msg);
+    throw InputError(path, e.mark.line + 1, "",
+                     "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
   }
   if (!root.IsSequence() || root.size() == 0)
     throw InputError(path, root.Mark().line + 1, "", "a scenario file is a non-empty list of {q0, qd}");
