@@ -187,7 +187,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
                      "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
   }
   if (!root.IsMap()) throw InputError(path, 1, "", "an arm file must be a YAML mapping (SPEC §9)");
-  r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints"});
+  r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints", "uncertainty"});
 
   Arm arm;
   arm.source_file = path;
@@ -242,6 +242,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       arm.actuator_limits.torque = chain.effort;
     if (!arm.actuator_limits.speed.size() && chain.velocity.array().isFinite().any())
       arm.actuator_limits.speed = chain.velocity;
+    arm.urdf_joints = chain.joints;
     // The URDF's limits are the α domain; a continuous joint among limited ones spans a full
     // turn, [−π, π] (the torus in that coordinate).
     if (!arm.limits && chain.lower.array().isFinite().any()) {
@@ -253,6 +254,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       arm.limits = box;
     }
   }
+  if (root["uncertainty"]) arm.uncertainty = readUncertainty(root["uncertainty"], path, arm.kind == ArmKind::planar);
   return arm;
 }
 

@@ -167,6 +167,7 @@ class ChainBuilder {
       fail(e.what());
     }
     const int n = static_cast<int>(joints.size());
+    info.joints = joints;
     info.lower = Eigen::Map<const Eigen::VectorXd>(lower.data(), n);
     info.upper = Eigen::Map<const Eigen::VectorXd>(upper.data(), n);
     info.effort = Eigen::Map<const Eigen::VectorXd>(effort.data(), n);
