@@ -82,13 +82,15 @@ assert c["all_hold"] is False and c["conditions"]["d"]["holds"] is False
 assert c["conditions"]["a"]["holds"] and c["conditions"]["b"]["holds"] and c["conditions"]["c"]["holds"]
 PY
 
-# Bad flags: exit 2, the flag named, nothing on stdout, no --out.
+# Bad flags: exit 2, the flag named, one JSON error object on stdout, no --out.
 expect_bad() {  # expect_bad SUBCOMMAND NAMED ARGS...
   local sub="$1" named="$2"; shift 2
   "$ejtune" "$sub" "$@" --out "$tmp/out" --json >"$tmp/stdout" 2>"$tmp/stderr"
   local rc=$?
   [ "$rc" -eq 2 ] || { echo "expected exit 2, got $rc for: $sub $*"; cat "$tmp/stderr"; exit 1; }
-  [ ! -s "$tmp/stdout" ] || fail "stdout not empty for: $sub $*"
+  # Under --json the only thing on stdout is the error object (issue 15).
+  python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); sys.exit(0 if j["exit"] == 2 and "message" in j["error"] else 1)' \
+    "$tmp/stdout" || fail "stdout is not one JSON error object for: $sub $*"
   [ ! -e "$tmp/out" ] || fail "--out created for: $sub $*"
   grep -q -- "$named" "$tmp/stderr" || fail "message does not name $named: $(cat "$tmp/stderr")"
 }
