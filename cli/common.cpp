@@ -1,12 +1,15 @@
 #include "cli/common.hpp"
 
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
 #include "model/arm_file.hpp"
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
+#include "model/json_text.hpp"
+#include "reports/interrupt.hpp"
 
 namespace ejtune::cli {
 
@@ -17,10 +20,27 @@ void addOutputFlags(CLI::App* sub, OutputFlags& flags) {
 
 void emit(const OutputFlags& flags, const nlohmann::json& json, const std::string& text) {
   if (flags.json)
-    std::cout << json.dump(2) << std::endl;
+    std::cout << jsonText(json) << std::endl;
   else
     std::cout << text << std::endl;
 }
+
+void endRunOnInterrupt(const std::string& subcommand, const OutputFlags& flags, const std::string& what) {
+  // The handler may only write fixed text: both strings are made now and live as long as the process.
+  static std::string message, json;
+  message = "\n" + subcommand + ": interrupted (Ctrl-C) " + what + "\n";
+  json = flags.json ? jsonText({{"error",
+                                 {{"message", subcommand + ": interrupted (Ctrl-C) " + what},
+                                  {"file", nullptr},
+                                  {"line", nullptr},
+                                  {"field", nullptr}}},
+                                {"exit", 130}}) +
+                          "\n"
+                    : "";
+  installInterruptExit(message.c_str(), json.c_str());
+}
+
+void restoreInterrupt() { std::signal(SIGINT, SIG_DFL); }
 
 std::string prepareOutDir(const OutputFlags& flags) {
   if (flags.out_dir.empty()) return "";
@@ -29,6 +49,13 @@ std::string prepareOutDir(const OutputFlags& flags) {
   if (ec) throw InputError(flags.out_dir, 0, "--out", "cannot create the directory: " + ec.message());
   return flags.out_dir;
 }
+
+void addProgressFlags(CLI::App* sub, ProgressFlags& flags) {
+  sub->add_flag("--progress", flags.progress, "progress lines on stderr");
+  sub->add_flag("--quiet", flags.quiet, "no progress on stderr (wins over --progress)");
+}
+
+bool ProgressFlags::show(bool by_default) const { return !quiet && (progress || by_default); }
 
 void addArmFlags(CLI::App* sub, ArmFlags& flags) {
   sub->add_option("ARM", flags.path, "arm file (YAML, SPEC §9)")->required();
@@ -41,6 +68,10 @@ Arm loadArm(const ArmFlags& flags) {
     const Eigen::VectorXd K = parseVectorFlag(flags.stiffness, arm.dof(), "--stiffness");
     for (int i = 0; i < K.size(); ++i)
       if (!(K[i] > 0.0)) throw InputError("--stiffness", 0, "--stiffness", "every stiffness must be positive");
+      else if (K[i] > kLargestStiffness)
+        throw InputError("--stiffness", 0, "--stiffness",
+                         "at most 1e9 Nm/rad: stiffer than any gear, the joint is rigid, and its elastic mode would "
+                         "need more integration steps than any budget");
     arm = arm.withStiffness(K);
   }
   return arm;
@@ -217,6 +248,10 @@ GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
   if (!flags.ramp.empty()) set.ramp = parseScalarFlag(flags.ramp, "--ramp");
   if (!flags.ramp_speed.empty()) set.ramp_speed = parseLimitFlag(flags.ramp_speed, n, "--ramp-speed");
   if (!(set.trigger.period > 0)) throw InputError("--period", 0, "--period", "must be positive");
+  if (!flags.period.empty() && set.trigger.period < kShortestPeriod)
+    throw InputError("--period", 0, "--period",
+                     "must be at least 0.001 s (one servo cycle); shorter periods are below what the simulation "
+                     "resolves and would need a step per period");
   if (!(set.trigger.threshold > 0)) throw InputError("--threshold", 0, "--threshold", "must be positive");
   if (!(set.trigger.min_dwell >= 0)) throw InputError("--min-dwell", 0, "--min-dwell", "must be non-negative");
   if (!(set.ramp >= 0)) throw InputError("--ramp", 0, "--ramp", "must be non-negative");

@@ -27,8 +27,25 @@ void addOutputFlags(CLI::App* sub, OutputFlags& flags);
 /// Prints the result: JSON on stdout with --json, else the human-readable text.
 void emit(const OutputFlags& flags, const nlohmann::json& json, const std::string& text);
 
+/// Ctrl-C for a run that writes nothing until it ends (simulate, check, alpha, verify, tune): the
+/// process ends at once with status 130 and "<subcommand>: interrupted (Ctrl-C) <what>" on stderr,
+/// and under --json the error object on stdout. Call restoreInterrupt() before writing results.
+void endRunOnInterrupt(const std::string& subcommand, const OutputFlags& flags, const std::string& what);
+void restoreInterrupt();
+
 /// Creates --out DIR (and parents) once all input has been checked; returns it ("" if none).
 std::string prepareOutDir(const OutputFlags& flags);
+
+/// --progress and --quiet, on every subcommand (each has its own default).
+struct ProgressFlags {
+  bool progress = false, quiet = false;
+  /// Whether to print progress: --quiet wins, then --progress, then the subcommand's default.
+  bool show(bool by_default) const;
+};
+void addProgressFlags(CLI::App* sub, ProgressFlags& flags);
+
+/// The stiffest joint accepted from --stiffness [Nm/rad] (real gears: 1e3..1e7).
+inline constexpr double kLargestStiffness = 1e9;
 
 struct ArmFlags {
   std::string path;       ///< ARM, positional
