@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "model/input_error.hpp"
+#include "model/yaml_reader.hpp"
 
 namespace ejtune {
 
@@ -17,51 +18,6 @@ std::string text(double x) {
   s << x;
   return s.str();
 }
-
-// The arm file's reader (arm_file.cpp) in miniature: every failure names file, line and field.
-class UncertaintyReader {
- public:
-  explicit UncertaintyReader(const std::string& path) : path_(path) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
-    throw InputError(path_, node.IsDefined() ? node.Mark().line + 1 : 0, field, what);
-  }
-
-  void requireMap(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsMap()) fail(node, field, "must be a mapping of keys to values");
-  }
-
-  void rejectUnknownKeys(const YAML::Node& node, const std::string& prefix,
-                         const std::set<std::string>& allowed) const {
-    std::set<std::string> seen;
-    for (const auto& entry : node) {
-      const std::string field_of_map = prefix.substr(0, prefix.size() - 1);
-      if (!entry.first.IsScalar()) fail(entry.first, field_of_map, "keys must be plain names, not a list or a mapping");
-      const std::string key = entry.first.Scalar();
-      if (!seen.insert(key).second) fail(entry.first, prefix + key, "duplicate key");
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(entry.first, prefix + key, "unknown key (allowed: " + list + ")");
-      }
-    }
-  }
-
-  double number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) fail(node, field, "must be a number");
-    double value = 0.0;
-    try {
-      value = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(node, field, "must be a number, not '" + node.Scalar() + "'");
-    }
-    if (!std::isfinite(value)) fail(node, field, "must be finite, not '" + node.Scalar() + "'");
-    return value;
-  }
-
- private:
-  const std::string& path_;
-};
 
 }  // namespace
 
@@ -107,7 +63,7 @@ std::string payloadMassProblem(double lower, double upper) {
 }
 
 Uncertainty readUncertainty(const YAML::Node& node, const std::string& path, bool planar) {
-  const UncertaintyReader r(path);
+  const YamlFieldReader r(path);
   r.requireMap(node, "uncertainty");
   r.rejectUnknownKeys(node, "uncertainty.", {"payload", "stiffness", "mass"});
   Uncertainty u;

@@ -197,6 +197,17 @@ Candidate stage1Step(const Arm& arm, const Eigen::VectorXd& K_conditions, const 
   return start;
 }
 
+// Stage 1 knows no peaks; the rigid robot on its first move predicts them (peak_prediction.hpp).
+PredictedPeaks predictedPeaks(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
+                              const Candidate& candidate, const ActuatorLimits& limits, const char* what,
+                              const Say& say) {
+  PredictedPeaks p = predictPeaks(plant, scenarios, candidate);
+  say(std::string("predicted peaks of ") + what + ": torque " + vectorText(p.torque) + " Nm, speed " +
+      vectorText(p.speed) + " rad/s, spring torque " + vectorText(p.spring_torque) + " Nm" +
+      (limits.any() ? (p.excess(limits) > 0 ? " (above a limit)" : " (within the limits)") : ""));
+  return p;
+}
+
 // Step 4a: what stage 2 simulates with, and its budgets.
 Stage2Options stage2Options(const Arm& arm, const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
                             const SearchBounds& bounds, const TuneOptions& options, const TuneResult& result,
@@ -356,6 +367,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
                         return rhoLocal(arm, gains, q_desired);
                       });
   Candidate start = stage1Step(arm, K_conditions, *bounds, surrogate, options, result, say);
+  result.predicted_peaks = predictedPeaks(plant, scenarios, start, options.limits, "stage 1's point", say);
 
   Stage2Options s2 = stage2Options(arm, plant, scenarios, *bounds, options, result, say);
   if (options.limits.any()) stretchStarts(plant, scenarios, *bounds, start, s2, pool, say);
@@ -366,6 +378,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
 
   splitAndCheck(arm, K_conditions, scenarios, options, result);
   result.predicted = surrogate.predict(result.gains);
+  result.tuned_peaks = predictedPeaks(plant, scenarios, result.stage2->best, options.limits, "the tuned gains", say);
 
   // Step 6: stage 3, the full simulator on the tuning and the held-out scenarios.
   VerificationOptions v;
@@ -391,6 +404,8 @@ nlohmann::json TuneResult::toJson() const {
   if (alpha_result) j["alpha_bracket"] = alpha_result->toJson();
   j["conditions"] = check ? check->toJson() : nlohmann::json();
   j["predicted"] = predicted ? predicted->toJson() : nlohmann::json();
+  if (predicted && tuned_peaks) j["predicted"]["peaks"] = tuned_peaks->toJson(limits);
+  if (stage1 && predicted_peaks) j["stage1_predicted_peaks"] = predicted_peaks->toJson(limits);
   j["verification"] = verification ? verification->toJson() : nlohmann::json();
   j["stages"] = {{"ipopt", stage1 ? stage1->toJson() : nlohmann::json()},
                  {"nlopt", stage2 ? stage2->toJson() : nlohmann::json()}};

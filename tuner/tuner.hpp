@@ -25,6 +25,7 @@
 #include "tuner/stage2_nlopt.hpp"
 #include "tuner/surrogate.hpp"
 #include "tuner/feasible_start.hpp"
+#include "tuner/peak_prediction.hpp"
 #include "tuner/verification.hpp"
 
 namespace ejtune {
@@ -78,6 +79,8 @@ struct TuneResult {
   std::optional<AlphaResult> alpha_result;  ///< when computed here
   std::optional<CheckResult> check;       ///< `ejtune check` on the tuned gains (its JSON is "conditions")
   std::optional<Prediction> predicted;
+  std::optional<PredictedPeaks> predicted_peaks;  ///< stage 1's point on the tuning scenarios (peak_prediction.hpp)
+  std::optional<PredictedPeaks> tuned_peaks;      ///< the same prediction for the tuned gains
   std::optional<Stage1Result> stage1;
   std::optional<Stage2Result> stage2;
   std::optional<VerificationResult> verification;
