@@ -15,18 +15,18 @@ arm="$src/arms/iiwa7.yaml"
 work="$(mktemp -d "${TMPDIR:-/tmp}/tune_iiwa_limits.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
 
-start=$(date +%s.%N)
+start=$(date +%s%N)
 "$ejtune" tune "$arm" --quiet --json --out "$work/out" > "$work/tune.json" 2> "$work/tune.err" \
   || { echo "FAIL: tune exited $?"; tail -5 "$work/tune.err"; exit 1; }
-wall=$(echo "$(date +%s.%N) - $start" | bc)
+wall_ms=$(( ($(date +%s%N) - start) / 1000000 ))
 
-/usr/bin/python3 - "$src" "$ejtune" "$arm" "$work" "$wall" <<'PY'
+/usr/bin/python3 - "$src" "$ejtune" "$arm" "$work" "$wall_ms" <<'PY'
 import json, math, sys
 import xml.etree.ElementTree as ET
 import numpy as np
 import yaml
 
-src, ejtune, arm, work, wall = sys.argv[1:6]
+src, ejtune, arm, work, wall_ms = sys.argv[1:6]
 sys.path.insert(0, f"{src}/tests/cli/lib")
 from mujoco_check import MujocoReference
 
@@ -68,6 +68,6 @@ for o in tune["verification"]["per_scenario"]:
                  f"speed/limit {np.max(peak_speed / speed):.2f}")
 print("\n".join(lines))
 print(f"tune_iiwa_limits: worst tuning t_c {worst_tc:.3f} s, worst t_c/t_min {worst_ratio:.2f} "
-      f"(issue 11: ≤ 2.5, goal 1.5), tune {float(wall):.1f} s wall")
+      f"(issue 11: ≤ 2.5, goal 1.5), tune {int(wall_ms) / 1000:.1f} s wall")
 assert worst_ratio <= 2.5, worst_ratio
 PY
