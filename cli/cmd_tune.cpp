@@ -8,6 +8,7 @@
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
+#include "reports/interrupt.hpp"
 #include "tuner/thread_pool.hpp"
 #include "tuner/tuner.hpp"
 
@@ -34,6 +35,29 @@ struct TuneFlags {
 /// Tuning simulates every tuning scenario for each of hundreds of candidates, and verifies every
 /// held-out one over a long horizon: more than this many is a budget error, not a day-long run.
 constexpr int kMaxTuneScenarios = 100;
+
+// An interrupted run: the message says where it stopped and what was kept; under --json the
+// result with the error object of every interrupted subcommand ({"error": .., "exit": 130}).
+int interrupted(const TuneFlags& f, const TuneResult& result, nlohmann::json json, const std::vector<Scenario>& scenarios,
+                const std::string& out) {
+  const bool kept = json.contains("gains");
+  std::string message = "tune: interrupted (Ctrl-C) " + result.interrupted + "; ";
+  if (kept && !out.empty()) {
+    writeGainSet(out + "/gains.yaml", result.gains);
+    writeFileAtomically(out + "/tune.json", jsonText(json) + "\n");
+    writeScenarioFile(out + "/scenarios.yaml", scenarios);
+    message += "the best gains so far (not verified) are in " + out + "/gains.yaml, tune.json says where it stopped";
+  } else if (kept) {
+    message += "the best gains so far (not verified) are printed above";
+  } else {
+    message += "no gains were found yet: nothing was written";
+  }
+  json["error"] = {{"message", message}, {"file", nullptr}, {"line", nullptr}, {"field", nullptr}};
+  json["exit"] = kInterrupted;
+  emit(f.output, json, result.fullReport());
+  std::cerr << message << "\n";
+  return kInterrupted;
+}
 
 int run(const TuneFlags& f) {
   Arm arm = loadArm(f.arm);
@@ -76,14 +100,14 @@ int run(const TuneFlags& f) {
   const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.scenario.seed);
   const std::string out = prepareOutDir(f.output);
 
-  // Ctrl-C: the tuner has no stopping point between its stages, so the run ends at once, says
-  // so, and writes nothing (--out stays as it was: every output is written only at the end).
-  endRunOnInterrupt("tune", f.output,
-                    "before the gains were found; nothing was written (the stages finished so far are the "
-                    "progress lines above)");
+  // Ctrl-C: the stage running ends at its next check (a simulation step, a stage-2 candidate),
+  // and what was finished is kept: the best gains so far, unverified, written like a result but
+  // marked "interrupted" in tune.json; exit 130. A second Ctrl-C ends the process at once.
+  options.cancel = &installInterruptFlag();
   const TuneResult result = tune(arm, scenarios, held_out, options);
-  restoreInterrupt();  // the result is complete: writing it is not cut short by the message
-  const nlohmann::json json = result.toJson();
+  restoreInterrupt();  // writing the result is not cut short
+  nlohmann::json json = result.toJson();
+  if (!result.interrupted.empty()) return interrupted(f, result, json, scenarios, out);
   emit(f.output, json, result.fullReport());
   if (!result.feasible) throw NoSolution(result.reason);
   if (!out.empty()) {

@@ -10,7 +10,7 @@
 namespace ejtune::cli {
 
 /// Exit statuses (SPEC §8).
-enum ExitCode { kSuccess = 0, kInternalError = 1, kBadInput = 2, kNoSolution = 3 };
+enum ExitCode { kSuccess = 0, kInternalError = 1, kBadInput = 2, kNoSolution = 3, kInterrupted = 130 };
 
 /// Thrown by a subcommand when there is no solution (e.g. strict tuning infeasible): exit 3.
 struct NoSolution : std::runtime_error {

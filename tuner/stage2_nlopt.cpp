@@ -131,7 +131,8 @@ struct Driver {
   }
 
   double evaluate(const double* z) {
-    if (budget <= 0 || Clock::now() > deadline || processCpuSeconds() > cpu_deadline) throw nlopt::forced_stop();
+    if (budget <= 0 || Clock::now() > deadline || processCpuSeconds() > cpu_deadline || cancelled())
+      throw nlopt::forced_stop();
     --budget;
     ++report.evaluations;
     const Candidate c = encoding.decode(z, defaults);
@@ -155,6 +156,8 @@ struct Driver {
     }
     return s.value;
   }
+
+  bool cancelled() const { return options.run.cancel && options.run.cancel->load(); }
 
   static double callback(unsigned, const double* z, double*, void* data) {
     return static_cast<Driver*>(data)->evaluate(z);
@@ -182,7 +185,7 @@ struct Driver {
                       : r == nlopt::FTOL_REACHED  ? "value tolerance"
                                                   : "nlopt result " + std::to_string(static_cast<int>(r));
       } catch (const nlopt::forced_stop&) {
-        report.stop = budget <= 0 ? "evaluation budget" : "time budget";
+        report.stop = cancelled() ? "interrupted" : budget <= 0 ? "evaluation budget" : "time budget";
         return;
       } catch (const std::exception& e) {
         report.stop = std::string("nlopt: ") + e.what();
@@ -390,7 +393,7 @@ ScanResult runScan(const ElasticJointPlant& plant, const std::vector<Scenario>& 
       scan.grid.push_back(g.rows[r][k]);
       scan.family_of.push_back(g.row_families[r][k]);
     }
-    complete = complete && processCpuSeconds() <= scan_cpu_deadline;
+    complete = complete && processCpuSeconds() <= scan_cpu_deadline && !(options.run.cancel && options.run.cancel->load());
   }
   return scan;
 }
@@ -492,7 +495,7 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
     for (std::size_t k : starts) {
       if (d.report.evaluations >= end) break;
       d.run(nlopt::LN_SBPLX, encoding.encode(grid[k]), std::min(per_start, end - d.report.evaluations));
-      if (d.report.stop == "time budget") return;
+      if (d.report.stop == "time budget" || d.report.stop == "interrupted") return;
     }
     if (d.report.evaluations < end) {
       d.run(nlopt::LN_SBPLX, d.best_z, end - d.report.evaluations);

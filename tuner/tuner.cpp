@@ -242,6 +242,7 @@ Stage2Options stage2Options(const Arm& arm, const ElasticJointPlant& plant, cons
   const double fastest = plantFastestRate(plant, scenarios);
   s2.run.max_steps_per_second = std::max(kMinStepsPerSecond, kStepsPerRadian * fastest);
   s2.run.stop_when_converged = true;  // stage 2 only needs t_c: a run ends once it is decided
+  s2.run.cancel = options.cancel;
   say("stage 2: integration budget " + std::to_string(std::lround(s2.run.max_steps_per_second)) +
       " steps per simulated second (plant's fastest rate " + std::to_string(std::lround(fastest)) + " rad/s)");
   s2.alternatives.push_back(withRampSpeed(textbookCandidate(arm, bounds), options.limits));
@@ -366,12 +367,22 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
                       [&arm](const IterativeGains& gains, const Eigen::VectorXd& q_desired) {
                         return rhoLocal(arm, gains, q_desired);
                       });
+  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+  if (cancelled()) return result.interrupted = "before stage 1", finish(result);
   Candidate start = stage1Step(arm, K_conditions, *bounds, surrogate, options, result, say);
+  if (cancelled()) {  // stage 1's point is what there is: kept, unsimulated
+    result.interrupted = "after stage 1";
+    result.stage2 = Stage2Result{};
+    result.stage2->best = start;
+    splitAndCheck(arm, K_conditions, scenarios, options, result);
+    return finish(result);
+  }
   result.predicted_peaks = predictedPeaks(plant, scenarios, start, options.limits, "stage 1's point", say);
 
   Stage2Options s2 = stage2Options(arm, plant, scenarios, *bounds, options, result, say);
   if (options.limits.any()) stretchStarts(plant, scenarios, *bounds, start, s2, pool, say);
   result.stage2 = runStage2(plant, scenarios, start, s2, pool);
+  if (cancelled()) result.interrupted = "in stage 2 (the best candidate simulated so far is kept, unverified)";
   say("stage 2 (NLopt): worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
       " after " + std::to_string(result.stage2->evaluations) + " candidates");
@@ -386,8 +397,14 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   v.run.limits = options.limits;
   v.run.max_horizon = options.max_horizon;
   v.progress = options.progress;
+  if (!result.interrupted.empty()) return finish(result);
+  v.run.cancel = options.cancel;
   result.verification = verifyGains(plant, result.gains, scenarios, held_out, v, pool);
   say(result.verification->briefReport());
+  if (cancelled()) {
+    result.interrupted = "in verification (the tuned gains are kept, their verification is incomplete)";
+    return finish(result);
+  }
 
   judgeVerification(options, result);
   return finish(result);
@@ -398,7 +415,7 @@ nlohmann::json TuneResult::toJson() const {
   j["mode"] = toString(mode);
   j["feasible"] = feasible;
   j["reason"] = feasible ? nlohmann::json() : nlohmann::json(reason);
-  if (feasible || verification) j["gains"] = gainsJson(gains);
+  if (stage2 && (feasible || verification)) j["gains"] = gainsJson(gains);
   j["alpha"] = alpha;
   j["limits"] = limitsJson(limits);
   if (alpha_result) j["alpha_bracket"] = alpha_result->toJson();
@@ -410,6 +427,7 @@ nlohmann::json TuneResult::toJson() const {
   j["stages"] = {{"ipopt", stage1 ? stage1->toJson() : nlohmann::json()},
                  {"nlopt", stage2 ? stage2->toJson() : nlohmann::json()}};
   j["warnings"] = warnings;
+  j["interrupted"] = interrupted.empty() ? nlohmann::json() : nlohmann::json(interrupted);
   j["seconds"] = seconds;
   return j;
 }
@@ -420,6 +438,11 @@ std::string TuneResult::briefReport() const {
   if (!feasible) {
     s << "no solution: " << reason;
     return s.str();
+  }
+  if (!interrupted.empty()) {
+    s << "interrupted " << interrupted;
+    if (!stage2) return s.str();
+    s << "; so far: ";
   }
   s << "K_P " << vectorText(gains.gains.kp) << ", K_D " << vectorText(gains.gains.kd) << ", β " << gains.gains.beta
     << ", γ " << gains.gamma.value_or(0.0) << ", " << toString(gains.trigger.kind);

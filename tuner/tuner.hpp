@@ -67,6 +67,9 @@ struct TuneOptions {
   double max_horizon = 240.0;             ///< verification: longest horizon per scenario [s]
   unsigned threads = 0;                   ///< simulation threads (0: all cores)
   bool progress = false;                  ///< progress lines on stderr
+  /// Set to stop (Ctrl-C): the stage running ends at its next check, the result keeps what was
+  /// finished (the best gains so far, unverified) and says where it stopped.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct TuneResult {
@@ -85,6 +88,7 @@ struct TuneResult {
   std::optional<Stage2Result> stage2;
   std::optional<VerificationResult> verification;
   std::vector<std::string> warnings;      ///< everything a user must not miss (relaxed mode: failures)
+  std::string interrupted;                ///< the stage the run was stopped in ("" when it ran to the end)
   double seconds = 0.0;
 
   /// SPEC §8: {"gains", "mode", "conditions" (exactly as `check` prints it), "predicted",

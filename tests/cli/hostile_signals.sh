@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Ctrl-C during `tune`, `verify` and region's figures (issue 15): exit 130 (never 0, never a silent kill), a message that says what
-# happened and that nothing was written, under --json a JSON object on stdout, and no half output.
+# happened and what was kept (tune: the best gains so far; verify: nothing), under --json a JSON object on stdout, and no half output.
 # Usage: hostile_signals.sh EJTUNE SOURCE_DIR
 set -uo pipefail
 EJTUNE="$1"
@@ -20,8 +20,20 @@ rc=$?
 grep -qF "tune: interrupted (Ctrl-C)" "$WORK/stderr" || fail "no message on stderr: $(tail -3 "$WORK/stderr")"
 expect_json "Ctrl-C: JSON exit" 'j["exit"]' 130
 expect_json "Ctrl-C: JSON message" '"interrupted" in j["error"]["message"]' True
-[[ -e "$WORK/tune/gains.yaml" ]] && fail "gains.yaml written by an interrupted tune"
-ls "$WORK/tune" 2> /dev/null | grep -q . && fail "files left in --out: $(ls "$WORK/tune")"
+# What was finished is kept: once stage 1 has a point, the best gains so far (unverified) are in
+# --out, tune.json says where the run stopped, and the gains file is one simulate accepts;
+# before that, nothing is written.
+if [[ -e "$WORK/tune/gains.yaml" ]]; then
+  /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['interrupted'], j['interrupted']" \
+    "$WORK/tune/tune.json" || fail "an interrupted tune's tune.json does not say so"
+  grep -qF "the best gains so far (not verified) are in $WORK/tune/gains.yaml" "$WORK/stderr" \
+    || fail "the message does not say where the gains are"
+  "$EJTUNE" simulate "$SRC/arms/seed-3r.yaml" --gains "$WORK/tune/gains.yaml" --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 \
+    --duration 1 > /dev/null 2>&1 || fail "simulate rejects the interrupted tune's gains.yaml"
+else
+  ls "$WORK/tune" 2> /dev/null | grep -q . && fail "files left in --out without gains: $(ls "$WORK/tune")"
+  grep -qF "nothing was written" "$WORK/stderr" || fail "the message does not say nothing was written"
+fi
 
 # verify writes nothing until it ends: Ctrl-C ends it at once, the same way.
 "$EJTUNE" verify "$SRC/arms/seed-3r.yaml" --kp 600,500,400 --kd 200 --beta 0.47 --random 500 --threads 1 --json \
