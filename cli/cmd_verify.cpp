@@ -8,6 +8,7 @@
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
 #include "tuner/thread_pool.hpp"
+#include "tuner/plant_verification.hpp"
 #include "tuner/verification.hpp"
 
 namespace ejtune::cli {
@@ -22,11 +23,24 @@ struct VerifyFlags {
   LimitFlags limits;
   unsigned threads = 0;
   ProgressFlags progress;
+  UncertaintyFlags uncertainty;
+  int plants = 0;              ///< --plants N: also on N plants of the uncertain arm
+  std::uint64_t plant_seed = 1;
 };
 
+// Plants of an uncertain arm are at most this many: each is a whole verification.
+constexpr int kMaxPlants = 1000;
+
 int run(const VerifyFlags& f) {
-  const Arm arm = loadArm(f.arm);
+  Arm arm = loadArm(f.arm);
+  applyUncertaintyFlags(f.uncertainty, arm);
   const int n = arm.dof();
+  if (f.plants < 0 || f.plants > kMaxPlants)
+    throw InputError("--plants", 0, "--plants", "must be between 0 and " + std::to_string(kMaxPlants));
+  if (f.plants > 0 && arm.uncertainty.empty())
+    throw InputError("--plants", 0, "--plants",
+                     "needs an uncertain arm: an uncertainty: block in the arm file, or --payload, "
+                     "--stiffness-tolerance, --mass-tolerance");
   const GainSet set = resolveGainSet(f.gains, n);
   const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
 
@@ -41,14 +55,21 @@ int run(const VerifyFlags& f) {
   ThreadPool pool(clampThreads(f.threads, "--threads"));
   endRunOnInterrupt("verify", f.output, "before every scenario was run; nothing was written");
   const VerificationResult result = verifyGains(plant, set, scenarios, {}, options, pool);
+  std::optional<PlantVerification> plants;
+  if (f.plants > 0)
+    plants = verifyOnPlants(arm, parseDriveModel(f.model), set, scenarios, plantSet(arm, f.plants, f.plant_seed),
+                            options, pool);
   restoreInterrupt();
-  const nlohmann::json json = result.toJson();
+  nlohmann::json json = result.toJson();
+  if (plants) json["plants"] = plants->toJson();
   if (!out.empty()) {
     writeFileAtomically(out + "/verification.json", jsonText(json) + "\n");
     writeScenarioFile(out + "/scenarios.yaml", scenarios);
-    std::cerr << "verify: wrote " << out << "/verification.json and scenarios.yaml\n";
+    if (plants) writeFileAtomically(out + "/plants.csv", plants->table());
+    std::cerr << "verify: wrote " << out << "/verification.json" << (plants ? ", plants.csv" : "")
+              << " and scenarios.yaml\n";
   }
-  emit(f.output, json, result.fullReport());
+  emit(f.output, json, result.fullReport() + (plants ? "\n" + plants->fullReport() : std::string()));
   return kSuccess;
 }
 
@@ -64,6 +85,10 @@ const Registrar registrar({50, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--model", flags->model, "reduced|complete (default reduced)");
   sub->add_option("--duration,--max-horizon", flags->max_horizon, "longest simulated horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
+  addUncertaintyFlags(sub, flags->uncertainty);
+  sub->add_option("--plants", flags->plants,
+                  "also verify on N plants of the uncertain arm: the two corners, then random ones (default 0)");
+  sub->add_option("--plant-seed", flags->plant_seed, "seed of the random plants (default 1)");
   addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };
