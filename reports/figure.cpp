@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -23,6 +24,11 @@ int runGnuplot(const std::string& directory, const std::string& script, const st
   const pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {  // child: only async-signal-safe calls until exec
+    // Ctrl-C to the process group can land between fork and exec, in the child's copy of the
+    // handler: the child must then not start gnuplot (the parent stops rendering). After the
+    // reset a later Ctrl-C ends gnuplot by default, as it ends the parent's wait.
+    std::signal(SIGINT, SIG_DFL);
+    if (interruptRequested()) _exit(130);
     if (chdir(directory.c_str()) != 0) _exit(126);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {

@@ -13,7 +13,7 @@ source "$SRC/tests/cli/lib/hostile.sh"
 pid=$!
 sleep 3
 kill -INT "$pid"
-timeout 60 tail --pid="$pid" -f /dev/null || fail "tune did not end within 60 s of Ctrl-C"
+timeout 60 tail --pid="$pid" -f /dev/null || { fail "tune did not end within 60 s of Ctrl-C"; kill -KILL "$pid"; }
 wait "$pid"
 rc=$?
 [[ $rc -eq 130 ]] || fail "Ctrl-C during tune: exit $rc (want 130)"
@@ -41,7 +41,7 @@ fi
 pid=$!
 sleep 2
 kill -INT "$pid"
-timeout 60 tail --pid="$pid" -f /dev/null || fail "verify did not end within 60 s of Ctrl-C"
+timeout 60 tail --pid="$pid" -f /dev/null || { fail "verify did not end within 60 s of Ctrl-C"; kill -KILL "$pid"; }
 wait "$pid"
 rc=$?
 [[ $rc -eq 130 ]] || fail "Ctrl-C during verify: exit $rc (want 130)"
@@ -52,7 +52,7 @@ expect_json "verify Ctrl-C: JSON exit" 'j["exit"]' 130
 # Ctrl-C while region renders its figures: a gnuplot that takes 3 s stands in for a slow one, and
 # the whole process group gets the SIGINT, as from a terminal. Exit 130 and what is kept, never 0.
 mkdir -p "$WORK/bin"
-printf '#!/bin/sh\nsleep 3\nexec gnuplot "$@"\n' > "$WORK/bin/gnuplot"
+printf '#!/bin/sh\nsleep 3\nexec %s "$@"\n' "$(command -v gnuplot)" > "$WORK/bin/gnuplot"  # the real one, not itself
 chmod +x "$WORK/bin/gnuplot"
 PATH="$WORK/bin:/usr/bin:/bin" setsid "$EJTUNE" region "$SRC/arms/seed-3r.yaml" --x kp_scale:0.5:1.5 \
   --y kd_scale:0.5:1.5 --kp 600,500,400 --kd 200 --beta 0.47 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --alpha 339.44 \
@@ -64,7 +64,7 @@ for _ in $(seq 1 600); do  # until the slow gnuplot runs (at most 60 s)
 done
 pgrep -f "$WORK/bin/gnuplot" > /dev/null || fail "region never started gnuplot"
 kill -INT -- "-$pid"
-timeout 60 tail --pid="$pid" -f /dev/null || fail "region did not end within 60 s of Ctrl-C"
+timeout 60 tail --pid="$pid" -f /dev/null || { fail "region did not end within 60 s of Ctrl-C"; kill -KILL -- "-$pid"; }
 wait "$pid"
 rc=$?
 [[ $rc -eq 130 ]] || fail "Ctrl-C while region renders figures: exit $rc (want 130)"
