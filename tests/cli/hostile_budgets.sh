@@ -47,6 +47,13 @@ grep -qF "clamped to" "$WORK/stderr" || fail "verify --threads 100000: no clamp 
 expect_json "verify --threads 100000 verifies" 'j["scenarios"] >= 1' True
 
 # Threads that cannot be created: 1-GiB stacks under a 3-GiB address space leave room for two.
+# AddressSanitizer reserves terabytes of shadow memory at start and cannot run under ulimit -v at
+# all (scripts/sanitize.sh): those two cases are skipped for a sanitizer build.
+rm -f "$WORK/rc"
+if ldd "$EJTUNE" 2> /dev/null | grep -q libasan; then
+  echo "note: a sanitizer build: the ulimit -v cases are skipped"
+  echo 0 > "$WORK/rc"
+else
 (
   ulimit -s 1048576 && ulimit -v 3000000 || exit 0
   timeout 120 "$EJTUNE" verify "$SEED" "${GAINS[@]}" "${SCEN[@]}" --threads 8 --json > "$WORK/stdout" 2> "$WORK/stderr"
@@ -64,6 +71,7 @@ fi
   echo $? > "$WORK/rc"
 )
 [[ "$(cat "$WORK/rc")" == 0 ]] || fail "reproduce with threads that cannot be created: exit $(cat "$WORK/rc"): $(tail -3 "$WORK/stderr")"
+fi
 
 # alpha: an hour at most, said so.
 run "alpha --max-seconds 1e9" 120 alpha "$SEED" --method sampling --samples 2000 --max-seconds 1e9 --json
