@@ -54,12 +54,7 @@ StretchedStart stretchToLimits(const ElasticJointPlant& plant, const std::vector
         std::min(run.max_horizon, 2.0 * c.trigger.period + (first_move - c.ramp) + settleWindow(c.trigger, true));
     settings.stop_on_limit = true;
     settings.stop_when_converged = true;
-    GainSet set;
-    set.gains = {c.kp_over_beta, c.kd, 1.0};
-    set.trigger = c.trigger;
-    set.ramp = c.ramp;
-    set.ramp_speed = c.ramp_speed;
-    const ScenarioOutcome o = runScenario(plant, set, scenario, settings);
+    const ScenarioOutcome o = runScenario(plant, loopGains(c), scenario, settings);
     // A run that blew up is as far from fitting as can be.
     excess[k] = o.diverged ? std::numeric_limits<double>::infinity() : std::max(0.0, o.limit_excess);
   });

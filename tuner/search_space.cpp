@@ -55,6 +55,15 @@ GainSet splitGains(const Candidate& c, double alpha, double kp_margin) {
   return set;
 }
 
+GainSet loopGains(const Candidate& c) {
+  GainSet set;
+  set.gains = {c.kp_over_beta, c.kd, 1.0};
+  set.trigger = c.trigger;
+  set.ramp = c.ramp;
+  set.ramp_speed = c.ramp_speed;
+  return set;
+}
+
 Candidate candidateOf(const GainSet& set) {
   return {set.gains.kp / set.gains.beta, set.gains.kd, set.trigger, set.ramp, set.ramp_speed};
 }

@@ -54,6 +54,10 @@ GainSet splitGains(const Candidate& candidate, double alpha, double kp_margin);
 /// The candidate of a gain set: K_P' = K_P/β.
 Candidate candidateOf(const GainSet& set);
 
+/// The gain set a simulation of the candidate runs: K_P = K_P', β = 1 (the closed loop sees
+/// K_P/β only), with its trigger, ramp and ramp speed.
+GainSet loopGains(const Candidate& candidate);
+
 /// Parses "LO:HI" (pi expressions allowed). Throws InputError naming `flag`.
 Range parseRange(const std::string& text, const std::string& flag);
 

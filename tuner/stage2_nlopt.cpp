@@ -231,14 +231,6 @@ Stage2Score scoreOutcomes(const std::vector<ScenarioOutcome>& outcomes, const Ca
   return score;
 }
 
-GainSet loopGains(const Candidate& c) {
-  GainSet set;
-  set.gains = {c.kp_over_beta, c.kd, 1.0};  // the loop sees K_P/β only
-  set.trigger = c.trigger;
-  set.ramp = c.ramp;
-  set.ramp_speed = c.ramp_speed;
-  return set;
-}
 
 }  // namespace
 
