@@ -58,7 +58,7 @@ void BM_Stage2Candidate(benchmark::State& state) {
   c.trigger.period = 1.5;
   RunSettings run;
   for (auto _ : state)
-    benchmark::DoNotOptimize(scoreCandidate(plant(), {seedScenario()}, c, run, 15.0, false, pool).value);
+    benchmark::DoNotOptimize(scoreCandidate(TuningCases(plant(), {seedScenario()}), c, run, 15.0, false, pool).value);
 }
 BENCHMARK(BM_Stage2Candidate)->Unit(benchmark::kMillisecond);
 

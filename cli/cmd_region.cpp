@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -27,6 +29,7 @@ constexpr double kRegionRunSeconds = 120.0;
 
 struct RegionFlags {
   ArmFlags arm;
+  UncertaintyFlags uncertainty;
   GainFlags gains;
   std::string q0, qd, duration, tol, model = "reduced";
   LimitFlags limits;
@@ -68,6 +71,7 @@ nlohmann::json settingsJson(const RegionBase& base, const RegionOptions& o, doub
           {"resolution", o.resolution},
           {"coarse", o.coarse},
           {"alpha", alpha},
+          {"uncertainty", base.arm.uncertainty.toJson()},
           {"simulated", o.simulated}};
 }
 
@@ -78,6 +82,8 @@ std::string commandLine(const RegionFlags& f) {
     if (!value.empty()) s += std::string(" ") + flag + "=" + value;
   };
   add("--stiffness", f.arm.stiffness);
+  add("--payload", f.uncertainty.payload), add("--payload-at", f.uncertainty.payload_at);
+  add("--stiffness-tolerance", f.uncertainty.stiffness_tolerance), add("--mass-tolerance", f.uncertainty.mass_tolerance);
   add("--x", f.x), add("--y", f.y);
   add("--kp", f.gains.kp), add("--kd", f.gains.kd), add("--beta", f.gains.beta), add("--gamma", f.gains.gamma);
   add("--gains", f.gains.gains_file), add("--trigger", f.gains.trigger), add("--period", f.gains.period);
@@ -104,6 +110,9 @@ std::optional<double> baseValue(const RegionBase& base, const RegionAxis& a) {
     case RegionAxisName::beta: return base.set.gains.beta;
     case RegionAxisName::gamma: return base.set.gamma;
     case RegionAxisName::period: return base.set.trigger.period;
+    case RegionAxisName::payload:
+      return base.arm.uncertainty.payload ? base.arm.uncertainty.payload->mass_upper : 0.0;
+    case RegionAxisName::stiffness_tolerance: return base.arm.uncertainty.stiffness_tolerance;
   }
   return std::nullopt;
 }
@@ -112,6 +121,7 @@ int run(const RegionFlags& f) {
   // Everything the user gave is checked before anything runs or is written.
   RegionBase base;
   base.arm = loadArm(f.arm);
+  applyUncertaintyFlags(f.uncertainty, base.arm);
   const int n = base.arm.dof();
   base.set = resolveGainSet(f.gains, n);
   base.q_initial = parseVectorFlag(f.q0, n, "--q0");
@@ -161,20 +171,38 @@ int run(const RegionFlags& f) {
 
   // α for the conditions: the user's (taken as an upper bound), else the certified upper end of
   // the bracket, else the best lower bound (said so).
+  // With an uncertainty, α is the sup over the set as well (certified the same way); on a
+  // payload axis it changes along the axis, so each payload range gets its own, computed once.
   double alpha = 0.0;
   std::string alpha_source;
+  const bool payload_axis = options.x.name == RegionAxisName::payload || options.y.name == RegionAxisName::payload;
+  auto alphaOf = [](const Arm& arm, std::string* source) {
+    AlphaOptions ao;
+    ao.max_seconds = 30.0;
+    const AlphaResult a = computeAlpha(arm, ao);
+    if (source)
+      *source = a.certified ? "certified upper bound (method " + a.method + ")"
+                            : "lower bound, not certified (" + a.stop_reason + "; method " + a.method + ")";
+    return a.certified && std::isfinite(a.upper) ? a.upper : a.lower;
+  };
   if (!f.alpha.empty()) {
     alpha = parseAlphaFlag(f.alpha);
     alpha_source = "given";
   } else {
-    AlphaOptions ao;
-    ao.max_seconds = 30.0;
-    const AlphaResult a = computeAlpha(base.arm, ao);
-    alpha = a.certified && std::isfinite(a.upper) ? a.upper : a.lower;
-    alpha_source = a.certified ? "certified upper bound (method " + a.method + ")"
-                               : "lower bound, not certified (" + a.stop_reason + "; method " + a.method + ")";
+    alpha = alphaOf(base.arm, &alpha_source);
+    if (payload_axis) alpha_source += "; per point along the payload axis (the value is the base point's)";
   }
-  options.theory = [alpha](const RegionSetting& s) { return theoryVerdict(s, alpha); };
+  auto alpha_lock = std::make_shared<std::mutex>();
+  auto alpha_by_payload = std::make_shared<std::map<std::pair<double, double>, double>>();
+  const bool per_point = payload_axis && f.alpha.empty();
+  options.theory = [=, &base](const RegionSetting& s) {
+    if (!per_point) return theoryVerdict(s, alpha);
+    const std::pair<double, double> key{s.uncertainty.payload->mass_lower, s.uncertainty.payload->mass_upper};
+    std::lock_guard guard(*alpha_lock);
+    auto hit = alpha_by_payload->find(key);
+    if (hit == alpha_by_payload->end()) hit = alpha_by_payload->emplace(key, alphaOf(pointArm(base, s), nullptr)).first;
+    return theoryVerdict(s, hit->second);
+  };
   options.static_map = [&base](const RegionSetting& s) { return staticVerdict(base, s); };
 
   const nlohmann::json settings = settingsJson(base, options, alpha);
@@ -262,7 +290,10 @@ const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
   auto flags = std::make_shared<RegionFlags>();
   CLI::App* sub = app.add_subcommand("region", "convergence regions over two parameters: theory, static map, simulation");
   addArmFlags(sub, flags->arm);
-  sub->add_option("--x", flags->x, "x axis NAME:LO:HI, NAME one of stiffness_scale, kp_scale, kd_scale, beta, gamma, period")
+  addUncertaintyFlags(sub, flags->uncertainty);
+  sub->add_option("--x", flags->x,
+                  "x axis NAME:LO:HI, NAME one of stiffness_scale, kp_scale, kd_scale, beta, gamma, period, "
+                  "payload (kg: the payload up to it), stiffness_tolerance (r: K within ±r)")
       ->required();
   sub->add_option("--y", flags->y, "y axis NAME:LO:HI")->required();
   addGainFlags(sub, flags->gains, true);

@@ -3,6 +3,7 @@
 // Strict and infeasible: exit 3 with the reason.
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
@@ -29,8 +30,14 @@ struct TuneFlags {
   std::string time_budget, max_horizon;
   unsigned threads = 0;
   bool no_global = false;
+  std::optional<int> plants, tuning_plants;  ///< unset: RobustOptions' defaults
+  std::uint64_t plant_seed = 1;
+  bool no_nominal = false;
   ProgressFlags progress;
 };
+
+/// Plants per tuning candidate and per verification: each multiplies the simulations.
+constexpr int kMaxTunePlants = 64;
 
 /// Tuning simulates every tuning scenario for each of hundreds of candidates, and verifies every
 /// held-out one over a long horizon: more than this many is a budget error, not a day-long run.
@@ -95,6 +102,19 @@ int run(const TuneFlags& f) {
   options.threads = clampThreads(f.threads, "--threads");
   options.global = !f.no_global;
   options.progress = f.progress.show(true);
+  for (const auto& [count, flag] : {std::pair{f.plants, "--plants"}, std::pair{f.tuning_plants, "--tuning-plants"}}) {
+    if (!count) continue;
+    if (*count < 1 || *count > kMaxTunePlants)
+      throw InputError(flag, 0, flag, "must be between 1 and " + std::to_string(kMaxTunePlants));
+    if (arm.uncertainty.empty())
+      throw InputError(flag, 0, flag,
+                       "the arm has no uncertainty (give --payload, --stiffness-tolerance or --mass-tolerance, or an "
+                       "uncertainty: block): there is only the nominal plant");
+  }
+  options.robust.verification_plants = f.plants.value_or(options.robust.verification_plants);
+  options.robust.tuning_plants = f.tuning_plants.value_or(options.robust.tuning_plants);
+  options.robust.plant_seed = f.plant_seed;
+  options.robust.compare_nominal = !f.no_nominal;
 
   const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
   const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.scenario.seed);
@@ -115,8 +135,10 @@ int run(const TuneFlags& f) {
     writeFileAtomically(out + "/tune.json", jsonText(json) + "\n");
     writeScenarioFile(out + "/scenarios.yaml", scenarios);
     if (!held_out.empty()) writeScenarioFile(out + "/held_out.yaml", held_out);
+    const bool plants = result.robustness && result.robustness->plants;
+    if (plants) writeFileAtomically(out + "/plants.csv", result.robustness->plants->table());
     std::cerr << "tune: wrote " << out << "/gains.yaml, tune.json, scenarios.yaml"
-              << (held_out.empty() ? "" : ", held_out.yaml") << "\n";
+              << (held_out.empty() ? "" : ", held_out.yaml") << (plants ? ", plants.csv" : "") << "\n";
   }
   return kSuccess;
 }
@@ -146,6 +168,13 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--time-budget", flags->time_budget, "stage 2's budget in CPU seconds, all threads (default 56, ≈ 28 s on 2 cores)");
   sub->add_option("--duration,--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
+  sub->add_option("--tuning-plants", flags->tuning_plants,
+                  "uncertain arm: plants stage 2 tunes on, the two corners then random ones (default 4)");
+  sub->add_option("--plants", flags->plants,
+                  "uncertain arm: plants of the verification, the corners then random ones of --plant-seed + 1 (default 8)");
+  sub->add_option("--plant-seed", flags->plant_seed, "seed of the random tuning plants (default 1)");
+  sub->add_flag("--no-nominal", flags->no_nominal,
+                "uncertain arm: skip the nominal optimum (tuned without the uncertainty) reported beside the robust one");
   sub->add_flag("--no-global", flags->no_global, "stage 2 with driver A only (no second basin, no CRS2 global search)");
   addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);

@@ -1,11 +1,13 @@
 #include "reports/region_axes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
 
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
+#include "model/uncertain_plant.hpp"
 
 namespace ejtune {
 namespace {
@@ -23,6 +25,8 @@ const AxisInfo kAxes[] = {
     {RegionAxisName::beta, "beta", "β"},
     {RegionAxisName::gamma, "gamma", "γ"},
     {RegionAxisName::period, "period", "timer period T [s]"},
+    {RegionAxisName::payload, "payload", "payload up to m [kg]"},
+    {RegionAxisName::stiffness_tolerance, "stiffness_tolerance", "stiffness tolerance r (K_i within ±r)"},
 };
 
 const AxisInfo& info(RegionAxisName name) {
@@ -39,6 +43,14 @@ void apply(RegionSetting& s, RegionAxisName name, double v) {
     case RegionAxisName::beta: s.set.gains.beta = v; break;
     case RegionAxisName::gamma: s.set.gamma = v; break;
     case RegionAxisName::period: s.set.trigger.period = v; break;
+    case RegionAxisName::payload: {
+      PayloadUncertainty p = s.uncertainty.payload.value_or(PayloadUncertainty{});
+      p.mass_lower = std::min(p.mass_lower, v);
+      p.mass_upper = v;
+      s.uncertainty.payload = p;
+      break;
+    }
+    case RegionAxisName::stiffness_tolerance: s.uncertainty.stiffness_tolerance = v; break;
   }
 }
 
@@ -70,7 +82,17 @@ RegionAxis parseRegionAxis(const std::string& text, const std::string& flag) {
   }
   if (!std::isfinite(axis.lo) || !std::isfinite(axis.hi) || !(axis.lo < axis.hi))
     throw InputError(flag, 0, flag, "needs finite LO < HI, got '" + text + "'");
-  if (!(axis.lo > 0.0)) throw InputError(flag, 0, flag, std::string(info(axis.name).key) + " must be positive over the range");
+  const std::string key = info(axis.name).key;
+  if (axis.name == RegionAxisName::payload) {
+    if (const std::string problem = payloadMassProblem(axis.lo, axis.hi); !problem.empty())
+      throw InputError(flag, 0, flag, "payload: " + problem);
+  } else if (axis.name == RegionAxisName::stiffness_tolerance) {
+    for (double r : {axis.lo, axis.hi})
+      if (const std::string problem = toleranceProblem(r); !problem.empty())
+        throw InputError(flag, 0, flag, "stiffness_tolerance: " + problem);
+  } else if (!(axis.lo > 0.0)) {
+    throw InputError(flag, 0, flag, key + " must be positive over the range");
+  }
   return axis;
 }
 
@@ -78,9 +100,22 @@ RegionSetting applyAxes(const RegionBase& base, const RegionAxis& x, double xv, 
   RegionSetting s;
   s.stiffness = base.arm.drives.stiffness;
   s.set = base.set;
+  s.uncertainty = base.arm.uncertainty;
   apply(s, x.name, xv);
   apply(s, y.name, yv);
   return s;
+}
+
+Arm pointArm(const RegionBase& base, const RegionSetting& setting) {
+  Arm arm = base.arm.withStiffness(setting.stiffness);
+  arm.uncertainty = setting.uncertainty;
+  return arm;
+}
+
+std::vector<Arm> pointPlants(const RegionBase& base, const RegionSetting& setting) {
+  const Arm arm = pointArm(base, setting);
+  if (arm.uncertainty.empty()) return {arm};
+  return {plantFor(arm, heaviestSoftestCorner(arm)), plantFor(arm, lightestStiffestCorner(arm))};
 }
 
 }  // namespace ejtune

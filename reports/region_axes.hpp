@@ -1,10 +1,15 @@
 // The plane a region report scans (SPEC §6): two axes, each one parameter of the iterative
 // scheme around a base point. Scales multiply the base vectors (K, K_P, K_D); β, γ and the timer
-// period T replace the base value.
+// period T replace the base value. Two axes grow what the user does not know (SPEC §5
+// "Uncertainty"): `payload` m [kg] makes the payload range [min(lo, m), m] (lo the base's lower
+// end, 0 without one), `stiffness_tolerance` r makes each K_i ∈ [(1 − r) K_i, (1 + r) K_i]. A
+// point with an uncertainty is judged on its worst case: the conditions with its α (the sup over
+// the set) and its softest springs, ρ_local and the simulation on both corners of its set.
 #pragma once
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -12,10 +17,11 @@
 #include "analysis/simulator.hpp"
 #include "model/arm.hpp"
 #include "model/elastic_plant.hpp"
+#include "model/uncertainty.hpp"
 
 namespace ejtune {
 
-enum class RegionAxisName { stiffness_scale, kp_scale, kd_scale, beta, gamma, period };
+enum class RegionAxisName { stiffness_scale, kp_scale, kd_scale, beta, gamma, period, payload, stiffness_tolerance };
 
 struct RegionAxis {
   RegionAxisName name = RegionAxisName::stiffness_scale;
@@ -42,11 +48,22 @@ struct RegionBase {
 
 /// The scheme's parameters at one point of the plane.
 struct RegionSetting {
-  Eigen::VectorXd stiffness;  ///< K
+  Eigen::VectorXd stiffness;  ///< K (nominal)
   GainSet set;                ///< K_P, K_D, β, γ, trigger
+  Uncertainty uncertainty;    ///< the base arm's, with the payload and stiffness_tolerance axes applied
+
+  /// The springs the conditions use: the softest of the set, (1 − r_K) K.
+  Eigen::VectorXd softestStiffness() const { return (1.0 - uncertainty.stiffness_tolerance) * stiffness; }
 };
 
 /// Applies x = xv and y = yv to the base point.
 RegionSetting applyAxes(const RegionBase& base, const RegionAxis& x, double xv, const RegionAxis& y, double yv);
+
+/// The arm at a point: K and the point's uncertainty (α of it is the point's α).
+Arm pointArm(const RegionBase& base, const RegionSetting& setting);
+
+/// The plants a point is simulated on: its arm when nothing is uncertain, else the two corners
+/// (heaviest payload and links with the softest springs, lightest with the stiffest).
+std::vector<Arm> pointPlants(const RegionBase& base, const RegionSetting& setting);
 
 }  // namespace ejtune

@@ -12,7 +12,8 @@ namespace ejtune {
 TheoryVerdict theoryVerdict(const RegionSetting& setting, double alpha) {
   ConditionOptions options;
   options.gamma = setting.set.gamma;
-  const ConditionsResult c = checkConditions(setting.stiffness, setting.set.gains, alpha, options);
+  // The worst case of the point's set: α is its sup (the caller's), the springs the softest.
+  const ConditionsResult c = checkConditions(setting.softestStiffness(), setting.set.gains, alpha, options);
   TheoryVerdict v;
   v.holds = c.all_hold;
   v.gamma = c.gamma;
@@ -35,7 +36,12 @@ TheoryVerdict theoryVerdict(const RegionSetting& setting, double alpha) {
 
 StaticVerdict staticVerdict(const RegionBase& base, const RegionSetting& setting) {
   StaticVerdict v;
-  v.rho_local = rhoLocal(base.arm.withStiffness(setting.stiffness), setting.set.gains, base.q_desired);
+  v.rho_local = -INFINITY;
+  for (const Arm& plant : pointPlants(base, setting)) {  // the worst of the corners; NaN (no map) wins
+    const double rho = rhoLocal(plant, setting.set.gains, base.q_desired);
+    if (std::isnan(rho) || rho > v.rho_local) v.rho_local = rho;
+    if (std::isnan(rho)) break;
+  }
   v.contracts = v.rho_local < 1.0;
   v.margin = std::isfinite(v.rho_local) ? std::clamp(1.0 - v.rho_local, -kMarginLimit, kMarginLimit) : -kMarginLimit;
   if (v.contracts && !(v.margin > 0.0)) v.margin = 1e-12;

@@ -38,21 +38,25 @@ double simulatedMargin(const SimulationResult& run, const Eigen::VectorXd& q_des
 std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const RegionSetting& setting,
                                                  const std::atomic<bool>* cancel) {
   const auto start = std::chrono::steady_clock::now();
-  const Arm arm = base.arm.withStiffness(setting.stiffness);
-  const ElasticJointPlant plant(arm, base.model);
-  IterativeController controller = setting.set.controller(base.q_desired);
-  SimulationOptions options = base.simulation;
-  options.trigger = setting.set.trigger;
-  options.record_series = true;  // for the tail error
-  options.cancel = cancel;
-  const SimulationResult run = simulate(plant, controller, plant.restingState(base.q_initial), base.q_desired, options);
-  if (cancel && cancel->load() && !run.diverged && run.final_time < options.duration) return std::nullopt;
-
-  SimulatedVerdict v;
-  v.record(run);
-  v.margin = simulatedMargin(run, base.q_desired, options.tolerance, settleWindow(options.trigger, true), &v.tail_error);
-  v.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return v;
+  // An uncertain point: both corners, the verdict the worse of the two (a point converges when
+  // every plant of its set does; the corners stand for the set, SPEC §5).
+  std::optional<SimulatedVerdict> worst;
+  for (const Arm& arm : pointPlants(base, setting)) {
+    const ElasticJointPlant plant(arm, base.model);
+    IterativeController controller = setting.set.controller(base.q_desired);
+    SimulationOptions options = base.simulation;
+    options.trigger = setting.set.trigger;
+    options.record_series = true;  // for the tail error
+    options.cancel = cancel;
+    const SimulationResult run = simulate(plant, controller, plant.restingState(base.q_initial), base.q_desired, options);
+    if (cancel && cancel->load() && !run.diverged && run.final_time < options.duration) return std::nullopt;
+    SimulatedVerdict v;
+    v.record(run);
+    v.margin = simulatedMargin(run, base.q_desired, options.tolerance, settleWindow(options.trigger, true), &v.tail_error);
+    if (!worst || v.margin < worst->margin) worst = v;
+  }
+  worst->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return worst;
 }
 
 }  // namespace ejtune

@@ -44,7 +44,7 @@ TEST(Stage2Score, EarlyEndsKeepTheWorstConvergenceTime) {
   RunSettings run;
   run.stop_when_converged = true;
   const double horizon = 40.0;
-  const Stage2Score score = scoreCandidates(s.plant, s.scenarios, {s.high}, run, horizon, pool).front();
+  const Stage2Score score = scoreCandidates(TuningCases(s.plant, s.scenarios), {s.high}, run, horizon, pool).front();
   ASSERT_TRUE(score.complete);
   ASSERT_TRUE(score.converged);
   const double worst = std::max(plainConvergenceTime(s, s.scenarios[0], horizon, run.tolerance),
@@ -53,9 +53,9 @@ TEST(Stage2Score, EarlyEndsKeepTheWorstConvergenceTime) {
 
   // A cut-off past the worst t_c changes nothing; one before it cuts, and scores above it.
   run.converge_by = worst + 0.5;
-  EXPECT_DOUBLE_EQ(scoreCandidates(s.plant, s.scenarios, {s.high}, run, horizon, pool).front().value, worst);
+  EXPECT_DOUBLE_EQ(scoreCandidates(TuningCases(s.plant, s.scenarios), {s.high}, run, horizon, pool).front().value, worst);
   run.converge_by = worst - 0.5;
-  const Stage2Score cut = scoreCandidates(s.plant, s.scenarios, {s.high}, run, horizon, pool).front();
+  const Stage2Score cut = scoreCandidates(TuningCases(s.plant, s.scenarios), {s.high}, run, horizon, pool).front();
   EXPECT_FALSE(cut.converged);
   EXPECT_GT(cut.value, worst - 0.5);
 }
@@ -66,7 +66,7 @@ TEST(Stage2Score, RunsPastTheCpuDeadlineLeaveTheCandidateIncomplete) {
   for (const bool limited : {false, true}) {
     RunSettings run;
     if (limited) run.limits.torque = Eigen::Vector3d::Constant(1000.0);
-    const auto scores = scoreCandidates(s.plant, s.scenarios, {s.high, s.high}, run, 10.0, pool, -1.0);
+    const auto scores = scoreCandidates(TuningCases(s.plant, s.scenarios), {s.high, s.high}, run, 10.0, pool, -1.0);
     ASSERT_EQ(scores.size(), 2u);
     for (const Stage2Score& score : scores) {
       EXPECT_FALSE(score.complete);

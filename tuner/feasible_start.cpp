@@ -32,16 +32,15 @@ Candidate rung(const Candidate& c, int k, const SearchBounds& bounds) {
 
 }  // namespace
 
-StretchedStart stretchToLimits(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                               const Candidate& candidate, const SearchBounds& bounds, const RunSettings& run,
+StretchedStart stretchToLimits(const TuningCases& cases, const Candidate& candidate, const SearchBounds& bounds, const RunSettings& run,
                                ThreadPool& pool) {
   std::vector<Candidate> ladder;
   for (int k = 0; k < kRungs; ++k) ladder.push_back(rung(candidate, k, bounds));
-  const std::size_t m = scenarios.size();
+  const std::size_t m = cases.size();
   std::vector<double> excess(ladder.size() * m);
   pool.parallelFor(excess.size(), [&](std::size_t k) {
     const Candidate& c = ladder[k / m];
-    const Scenario& scenario = scenarios[k % m];
+    const Scenario& scenario = cases.scenario(k % m);
     // Peaks only: a run needs its first two iterations, the first stretched to its move
     // (1.5 max_j |Δq_j|/V_j at ramp speed V), not convergence; a run that breaks a limit ends with
     // the iteration that broke it, one that converges once that is decided.
@@ -54,7 +53,7 @@ StretchedStart stretchToLimits(const ElasticJointPlant& plant, const std::vector
         std::min(run.max_horizon, 2.0 * c.trigger.period + (first_move - c.ramp) + settleWindow(c.trigger, true));
     settings.stop_on_limit = true;
     settings.stop_when_converged = true;
-    const ScenarioOutcome o = runScenario(plant, loopGains(c), scenario, settings);
+    const ScenarioOutcome o = runScenario(cases.plant(k % m), loopGains(c), scenario, settings);
     // A run that blew up is as far from fitting as can be.
     excess[k] = o.diverged ? std::numeric_limits<double>::infinity() : std::max(0.0, o.limit_excess);
   });

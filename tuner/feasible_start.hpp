@@ -4,7 +4,7 @@
 // speed with the ramp speed, the spring torque with both. So the candidate is stretched along
 // a ladder — ramp S × kStretch^k, ramp speed × kSlowdown^k, and the period lengthened by what the
 // ramp gained, so that each update still comes after its move — and the first rung whose every
-// scenario stays within the limits is the start. The rungs are simulated in one parallel batch.
+// case (scenario × plant) stays within the limits is the start. The rungs are simulated in one parallel batch.
 #pragma once
 
 #include <optional>
@@ -13,6 +13,7 @@
 #include "tuner/scenario_run.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/thread_pool.hpp"
+#include "tuner/tuning_cases.hpp"
 
 namespace ejtune {
 
@@ -26,8 +27,7 @@ struct StretchedStart {
 /// Stretches `candidate` (see the header) within `bounds`; `run` holds the limits and the
 /// integrator settings. Each rung runs for two of its iterations past its longest first move
 /// (capped by run.max_horizon): the peaks of a move come in its own iteration.
-StretchedStart stretchToLimits(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                               const Candidate& candidate, const SearchBounds& bounds, const RunSettings& run,
+StretchedStart stretchToLimits(const TuningCases& cases, const Candidate& candidate, const SearchBounds& bounds, const RunSettings& run,
                                ThreadPool& pool);
 
 }  // namespace ejtune

@@ -19,14 +19,15 @@ std::vector<NamedPlant> plantSet(const Arm& arm, int count, std::uint64_t seed) 
 
 PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet& set,
                                  const std::vector<Scenario>& scenarios, const std::vector<NamedPlant>& plants,
-                                 const VerificationOptions& options, ThreadPool& pool) {
+                                 const VerificationOptions& options, ThreadPool& pool,
+                                 const std::vector<Scenario>& held_out) {
   PlantVerification result;
   double worst = 0.0;
   bool all = true;
   for (const NamedPlant& p : plants) {
     const Arm concrete = plantFor(arm, p.parameters);
     const ElasticJointPlant plant(concrete, model);
-    PlantOutcome outcome{p, verifyGains(plant, set, scenarios, {}, options, pool)};
+    PlantOutcome outcome{p, verifyGains(plant, set, scenarios, held_out, options, pool)};
     const VerificationSummary s = outcome.verification.all();
     if (s.allConverged()) {
       ++result.converged_plants;

@@ -43,9 +43,10 @@ struct PlantVerification {
   std::string table() const;
 };
 
-/// Runs verifyGains on each plant of `plants` (the tuning scenarios only; none is held out).
+/// Runs verifyGains on each plant of `plants`, the `held_out` scenarios marked as such.
 PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet& set,
                                  const std::vector<Scenario>& scenarios, const std::vector<NamedPlant>& plants,
-                                 const VerificationOptions& options, ThreadPool& pool);
+                                 const VerificationOptions& options, ThreadPool& pool,
+                                 const std::vector<Scenario>& held_out = {});
 
 }  // namespace ejtune

@@ -106,8 +106,7 @@ class Encoding {
 
 // One driver: its NLopt runs, its incumbent, its budget.
 struct Driver {
-  const ElasticJointPlant& plant;
-  const std::vector<Scenario>& scenarios;
+  const TuningCases& cases;
   const Stage2Options& options;
   const Encoding& encoding;
   const Candidate& defaults;
@@ -142,7 +141,7 @@ struct Driver {
     RunSettings run = options.run;
     if (std::isfinite(best) && best_score.converged && best_score.within_limit)
       run.converge_by = best + settleWindow(c.trigger, true);
-    const Stage2Score s = scoreCandidate(plant, scenarios, c, run, horizon(c), false, pool);
+    const Stage2Score s = scoreCandidate(cases, c, run, horizon(c), false, pool);
     if (s.value < best) {
       best = s.value;
       best_z.assign(z, z + encoding.size());
@@ -234,13 +233,12 @@ Stage2Score scoreOutcomes(const std::vector<ScenarioOutcome>& outcomes, const Ca
 
 }  // namespace
 
-std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                                         const std::vector<Candidate>& candidates, const RunSettings& run,
+std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::vector<Candidate>& candidates, const RunSettings& run,
                                          double horizon, ThreadPool& pool, double cpu_deadline) {
   RunSettings settings = run;
   settings.adaptive = false;
   settings.min_horizon = settings.max_horizon = horizon;
-  const std::size_t m = scenarios.size();
+  const std::size_t m = cases.size();
   std::vector<ScenarioOutcome> outcomes(candidates.size() * m);
   std::vector<char> skipped(outcomes.size(), 0);
   pool.parallelFor(outcomes.size(), [&](std::size_t k) {
@@ -248,7 +246,7 @@ std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const s
       skipped[k] = 1;
       return;
     }
-    outcomes[k] = runScenario(plant, loopGains(candidates[k / m]), scenarios[k % m], settings);
+    outcomes[k] = runScenario(cases.plant(k % m), loopGains(candidates[k / m]), cases.scenario(k % m), settings);
   });
   std::vector<Stage2Score> scores;
   for (std::size_t c = 0; c < candidates.size(); ++c) {
@@ -264,14 +262,15 @@ std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const s
   return scores;
 }
 
-Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                           const Candidate& candidate, const RunSettings& run, double horizon,
-                           bool adaptive, ThreadPool& pool) {
-  if (!adaptive) return scoreCandidates(plant, scenarios, {candidate}, run, horizon, pool).front();
+Stage2Score scoreCandidate(const TuningCases& cases, const Candidate& candidate, const RunSettings& run,
+                           double horizon, bool adaptive, ThreadPool& pool) {
+  if (!adaptive) return scoreCandidates(cases, {candidate}, run, horizon, pool).front();
   RunSettings settings = run;
   settings.min_horizon = std::min(run.min_horizon, horizon);
-  std::vector<ScenarioOutcome> outcomes(scenarios.size());
-  pool.parallelFor(scenarios.size(), [&](std::size_t k) { outcomes[k] = runScenario(plant, loopGains(candidate), scenarios[k], settings); });
+  std::vector<ScenarioOutcome> outcomes(cases.size());
+  pool.parallelFor(cases.size(), [&](std::size_t k) {
+    outcomes[k] = runScenario(cases.plant(k), loopGains(candidate), cases.scenario(k), settings);
+  });
   return scoreOutcomes(outcomes, candidate, run);
 }
 
@@ -365,7 +364,7 @@ struct ScanResult {
 // depend on the thread count. CPU guard: the scan may take scan_cpu_share of the stage's
 // budget; past it no run starts, and the candidates not finished are dropped (a row of long,
 // torque-limited runs could otherwise eat the drivers' share too).
-ScanResult runScan(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios, const ScanGrid& g,
+ScanResult runScan(const TuningCases& cases, const ScanGrid& g,
                    const Stage2Options& options, double horizon, ThreadPool& pool) {
   ScanResult scan;
   const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
@@ -379,7 +378,7 @@ ScanResult runScan(const ElasticJointPlant& plant, const std::vector<Scenario>& 
     // Row 0 (the starts) always runs whole; a later row stops at the deadline, the candidates
     // it did not finish are dropped.
     const std::vector<Stage2Score> scores =
-        scoreCandidates(plant, scenarios, g.rows[r], scan_run, horizon, pool, r == 0 ? kInf : scan_cpu_deadline);
+        scoreCandidates(cases, g.rows[r], scan_run, horizon, pool, r == 0 ? kInf : scan_cpu_deadline);
     for (std::size_t k = 0; k < scores.size() && (complete = scores[k].complete); ++k) {
       scan.scores.push_back(scores[k]);
       scan.grid.push_back(g.rows[r][k]);
@@ -409,8 +408,7 @@ std::vector<std::size_t> basinStarts(const ScanResult& scan, const std::vector<s
 
 }  // namespace
 
-Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                       const Candidate& start_candidate, const Stage2Options& options, ThreadPool& pool) {
+Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidate, const Stage2Options& options, ThreadPool& pool) {
   const auto t0 = Clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_seconds));
   const double cpu_deadline = processCpuSeconds() + options.max_cpu_seconds;
@@ -420,13 +418,13 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   const Candidate start = encoding.decode(encoding.encode(start_candidate).data(), start_candidate);
 
   // Step 1: the T × S scan of every gain set, all at one horizon long enough for the prediction to show.
-  const ScanGrid grid_rows = scanGrid(start, encoding, options, scenarios.size());
+  const ScanGrid grid_rows = scanGrid(start, encoding, options, cases.size());
   const double longest_window = settleWindow(
       [&] { UpdateTrigger t = start.trigger; t.period = options.bounds.period.upper; return t; }(), true);
   const double scan_horizon =
       std::clamp(2.5 * options.predicted_time + longest_window, std::min(15.0, options.run.max_horizon),
                  options.run.max_horizon);
-  const ScanResult scan = runScan(plant, scenarios, grid_rows, options, scan_horizon, pool);
+  const ScanResult scan = runScan(cases, grid_rows, options, scan_horizon, pool);
   const std::vector<Candidate>& grid = scan.grid;
   const std::vector<Stage2Score>& scanned = scan.scores;
   result.scanned = static_cast<long>(grid.size());
@@ -469,7 +467,7 @@ Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenari
   // Step 3: the two drivers, side by side.
   std::mutex progress_mutex;
   auto make = [&](const char* name, std::size_t from) {
-    Driver d{plant, scenarios, options, encoding, grid[from], pool, deadline, cpu_deadline, progress_mutex, {}, kInf, {}, {}, 0};
+    Driver d{cases, options, encoding, grid[from], pool, deadline, cpu_deadline, progress_mutex, {}, kInf, {}, {}, 0};
     d.report.algorithm = name;
     d.best = scanned[from].value;
     d.best_z = encoding.encode(grid[from]);

@@ -29,6 +29,7 @@
 #include "tuner/scenario_run.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/thread_pool.hpp"
+#include "tuner/tuning_cases.hpp"
 
 namespace ejtune {
 
@@ -85,20 +86,17 @@ struct Stage2Result {
   nlohmann::json toJson() const;
 };
 
-/// Scores candidates on the scenarios at a fixed horizon, every (candidate, scenario) run one
-/// pool task. A run not started by `cpu_deadline` (process CPU seconds) is skipped and its
+/// Scores candidates on the cases (scenarios × plants) at a fixed horizon, every (candidate,
+/// case) run one pool task. A run not started by `cpu_deadline` (process CPU seconds) is skipped and its
 /// candidate's score is incomplete.
-std::vector<Stage2Score> scoreCandidates(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                                         const std::vector<Candidate>& candidates, const RunSettings& run,
+std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::vector<Candidate>& candidates, const RunSettings& run,
                                          double horizon, ThreadPool& pool,
                                          double cpu_deadline = std::numeric_limits<double>::infinity());
 
-/// Scores one candidate on the scenarios (fixed horizon, or adaptive up to run.max_horizon).
-Stage2Score scoreCandidate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                           const Candidate& candidate, const RunSettings& run, double horizon,
+/// Scores one candidate on the cases (fixed horizon, or adaptive up to run.max_horizon).
+Stage2Score scoreCandidate(const TuningCases& cases, const Candidate& candidate, const RunSettings& run, double horizon,
                            bool adaptive, ThreadPool& pool);
 
-Stage2Result runStage2(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                       const Candidate& start, const Stage2Options& options, ThreadPool& pool);
+Stage2Result runStage2(const TuningCases& cases, const Candidate& start, const Stage2Options& options, ThreadPool& pool);
 
 }  // namespace ejtune

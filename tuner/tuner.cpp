@@ -40,11 +40,12 @@ constexpr double kStage2Tolerance = 1e-6;
 // seed arm's slowest strict optimum (low stiffness, relaxed) converges in about 8 s.
 constexpr double kUnpredictedTime = 10.0;
 
-// The fastest natural rate of the plant over the scenarios' starts and targets [rad/s].
-double plantFastestRate(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios) {
+// The fastest natural rate of the plants over the scenarios' starts and targets [rad/s].
+double plantFastestRate(const TuningCases& cases) {
   double rate = 0.0;
-  for (const Scenario& s : scenarios)
-    for (const Eigen::VectorXd* q : {&s.q0, &s.qd}) rate = std::max(rate, fastestRate(linearizePlant(plant, *q)));
+  for (const ElasticJointPlant* plant : cases.plants)
+    for (const Scenario& s : cases.scenarios)
+      for (const Eigen::VectorXd* q : {&s.q0, &s.qd}) rate = std::max(rate, fastestRate(linearizePlant(*plant, *q)));
   return rate;
 }
 
@@ -198,10 +199,21 @@ Candidate stage1Step(const Arm& arm, const Eigen::VectorXd& K_conditions, const 
 }
 
 // Stage 1 knows no peaks; the rigid robot on its first move predicts them (peak_prediction.hpp).
-PredictedPeaks predictedPeaks(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                              const Candidate& candidate, const ActuatorLimits& limits, const char* what,
-                              const Say& say) {
-  PredictedPeaks p = predictPeaks(plant, scenarios, candidate);
+// Robust tuning: the worst over the plants.
+PredictedPeaks predictedPeaks(const TuningCases& cases, const Candidate& candidate, const ActuatorLimits& limits,
+                              const char* what, const Say& say) {
+  PredictedPeaks p;
+  for (const ElasticJointPlant* plant : cases.plants) {
+    const PredictedPeaks q = predictPeaks(*plant, cases.scenarios, candidate);
+    if (p.torque.size() == 0) {
+      p = q;
+      continue;
+    }
+    p.torque = p.torque.cwiseMax(q.torque);
+    p.speed = p.speed.cwiseMax(q.speed);
+    p.spring_torque = p.spring_torque.cwiseMax(q.spring_torque);
+    p.first_ramp = std::max(p.first_ramp, q.first_ramp);
+  }
   say(std::string("predicted peaks of ") + what + ": torque " + vectorText(p.torque) + " Nm, speed " +
       vectorText(p.speed) + " rad/s, spring torque " + vectorText(p.spring_torque) + " Nm" +
       (limits.any() ? (p.excess(limits) > 0 ? " (above a limit)" : " (within the limits)") : ""));
@@ -209,8 +221,7 @@ PredictedPeaks predictedPeaks(const ElasticJointPlant& plant, const std::vector<
 }
 
 // Step 4a: what stage 2 simulates with, and its budgets.
-Stage2Options stage2Options(const Arm& arm, const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
-                            const SearchBounds& bounds, const TuneOptions& options, const TuneResult& result,
+Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const SearchBounds& bounds, const TuneOptions& options, const TuneResult& result,
                             const Say& say) {
   Stage2Options s2;
   s2.bounds = bounds;
@@ -239,7 +250,7 @@ Stage2Options stage2Options(const Arm& arm, const ElasticJointPlant& plant, cons
   // twice that rate: steps/s are a property of the arm, not a constant. Never below the 600
   // steps/s the seed arm was calibrated with: on a softer arm the motor loop (K_P' up to 4K, the
   // damping K_D/B) sets the pace, not the plant (seed arm at K = 2100, 4500, 1500: 113 rad/s).
-  const double fastest = plantFastestRate(plant, scenarios);
+  const double fastest = plantFastestRate(cases);
   s2.run.max_steps_per_second = std::max(kMinStepsPerSecond, kStepsPerRadian * fastest);
   s2.run.stop_when_converged = true;  // stage 2 only needs t_c: a run ends once it is decided
   s2.run.cancel = options.cancel;
@@ -256,13 +267,12 @@ Stage2Options stage2Options(const Arm& arm, const ElasticJointPlant& plant, cons
 // the originals: the scan varies T and S over the same gains anyway, and a start that breaks a
 // limit at its own T and S may still lead to the best basin (seed arm, medium K, torque limit
 // 1571, 439, 1047: 4.60 s from both, 5.34 s from the stretched start alone).
-void stretchStarts(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios, const SearchBounds& bounds,
-                   const Candidate& start, Stage2Options& s2, ThreadPool& pool, const Say& say) {
+void stretchStarts(const TuningCases& cases, const SearchBounds& bounds, const Candidate& start, Stage2Options& s2, ThreadPool& pool, const Say& say) {
   std::vector<Candidate> starts{start};
   starts.insert(starts.end(), s2.alternatives.begin(), s2.alternatives.end());
   const char* names[] = {"stage 1's start", "the textbook start"};
   for (std::size_t k = 0; k < starts.size(); ++k) {
-    const StretchedStart stretched = stretchToLimits(plant, scenarios, starts[k], bounds, s2.run, pool);
+    const StretchedStart stretched = stretchToLimits(cases, starts[k], bounds, s2.run, pool);
     say(std::string("stage 2: ") + names[std::min<std::size_t>(k, 1)] + " stretched " + std::to_string(stretched.rung) +
         " times to fit the limits (" +
         (stretched.within ? "within them" : "still " + std::to_string(100.0 * stretched.excess) + " % above") + ")");
@@ -337,6 +347,76 @@ void judgeVerification(const TuneOptions& options, TuneResult& result) {
 
 }  // namespace
 
+namespace {
+
+// Step 8 (an uncertain arm): the robust gains on the verification plants — the corners again and
+// random plants of another seed than the tuning ones — on every tuning and held-out scenario.
+void verifyRobust(const Arm& arm, const std::vector<Scenario>& scenarios, const std::vector<Scenario>& held_out,
+                  const TuneOptions& options, const VerificationOptions& v, TuneResult& result, ThreadPool& pool,
+                  const Say& say) {
+  RobustnessReport& r = *result.robustness;
+  r.robust_nominal_worst_time = result.verification->tuning().worst_time;
+  const std::vector<NamedPlant> plants =
+      plantSet(arm, options.robust.verification_plants, options.robust.plant_seed + 1);
+  r.plants = verifyOnPlants(arm, options.model, result.gains, scenarios, plants, v, pool, held_out);
+  say("robust verification: " + r.plants->briefReport());
+}
+
+// Step 9: the nominal optimum beside the robust one — `tune` on the arm without its uncertainty
+// (its own α and K), then those gains on the same verification plants, each run capped at
+// nominal_max_horizon (gains that fail on a corner would otherwise run to the cap of 240 s).
+void compareNominal(const Arm& arm, const std::vector<Scenario>& scenarios, const std::vector<Scenario>& held_out,
+                    const TuneOptions& options, const VerificationOptions& v, TuneResult& result, ThreadPool& pool,
+                    const Say& say) {
+  Arm nominal_arm = arm;
+  nominal_arm.uncertainty = Uncertainty{};
+  TuneOptions o = options;
+  o.progress = false;
+  o.robust.compare_nominal = false;
+  say("nominal optimum: tuning the nominal plant alone, for comparison");
+  const TuneResult nominal = tune(nominal_arm, scenarios, held_out, o);
+  NominalComparison c;
+  if (!nominal.feasible || !nominal.verification) {
+    c.note = nominal.feasible ? "not finished (" + nominal.interrupted + ")" : "no solution: " + nominal.reason;
+    result.robustness->nominal = c;
+    return;
+  }
+  c.gains = nominal.gains;
+  c.nominal_worst_time = nominal.verification->tuning().worst_time;
+  VerificationOptions capped = v;
+  capped.run.max_horizon = std::min(v.run.max_horizon, options.robust.nominal_max_horizon);
+  c.plants = verifyOnPlants(arm, options.model, nominal.gains, scenarios,
+                            plantSet(arm, options.robust.verification_plants, options.robust.plant_seed + 1), capped,
+                            pool, held_out);
+  say("nominal optimum on the verification plants: " + c.plants->briefReport());
+  result.robustness->nominal = std::move(c);
+}
+
+// Robust strict tuning: infeasible unless the gains converge within every limit on every tuning
+// scenario of both corners (the first two verification plants, tuned on as well); a random plant
+// that fails is a warning.
+void judgeRobust(const TuneOptions& options, TuneResult& result) {
+  const PlantVerification& p = *result.robustness->plants;
+  for (std::size_t k = 0; k < p.plants.size(); ++k) {
+    const VerificationSummary tuning = p.plants[k].verification.tuning();
+    const bool ok = tuning.allConverged() && tuning.allWithinLimits();
+    if (k < 2 && !ok && options.mode == TuneMode::strict && result.feasible) {
+      result.feasible = false;
+      result.reason = "no gains satisfying (a)–(d) were found that converge within the limits on every tuning "
+                      "scenario of the corner plant " + p.plants[k].plant.name;
+    }
+  }
+  if (p.converged_plants < static_cast<int>(p.plants.size()))
+    result.warnings.push_back(std::to_string(static_cast<int>(p.plants.size()) - p.converged_plants) + " of " +
+                              std::to_string(p.plants.size()) +
+                              " verification plants did not converge on every scenario (first: " + p.worst_plant + ")");
+  if (p.within_limits_plants < static_cast<int>(p.plants.size()))
+    result.warnings.push_back(std::to_string(static_cast<int>(p.plants.size()) - p.within_limits_plants) + " of " +
+                              std::to_string(p.plants.size()) + " verification plants go above an actuator limit");
+}
+
+}  // namespace
+
 TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
                 const std::vector<Scenario>& held_out, const TuneOptions& options) {
   const auto t0 = Clock::now();
@@ -359,9 +439,21 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   if (!bounds) return finish(result);
 
   const ElasticJointPlant plant(arm, options.model);
+  // Robust tuning: stage 2 and the feasible starts simulate every scenario on the tuning plants
+  // (robustness.hpp); stage 1's surrogate and the check stay on the nominal plant.
+  const bool robust = !arm.uncertainty.empty();
+  const TuningPlants tuning_plants =
+      robust ? tuningPlants(arm, options.model, options.robust.tuning_plants, options.robust.plant_seed) : TuningPlants{};
+  const TuningCases cases = robust ? tuning_plants.cases(scenarios) : TuningCases(plant, scenarios);
+  if (robust) {
+    result.robustness = RobustnessReport{};
+    result.robustness->tuning_plants = tuning_plants.named;
+  }
   ThreadPool pool(options.threads);
-  say(std::to_string(scenarios.size()) + " tuning scenarios, " + std::to_string(held_out.size()) +
-      " held out, " + std::to_string(pool.size()) + " threads, mode " + toString(options.mode));
+  say(std::to_string(scenarios.size()) + " tuning scenarios" +
+      (robust ? " on " + std::to_string(cases.plants.size()) + " plants" : std::string()) + ", " +
+      std::to_string(held_out.size()) + " held out, " + std::to_string(pool.size()) + " threads, mode " +
+      toString(options.mode));
 
   Surrogate surrogate(plant, scenarios, options.tolerance, options.surrogate,
                       [&arm](const IterativeGains& gains, const Eigen::VectorXd& q_desired) {
@@ -377,11 +469,11 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     splitAndCheck(arm, K_conditions, scenarios, options, result);
     return finish(result);
   }
-  result.predicted_peaks = predictedPeaks(plant, scenarios, start, options.limits, "stage 1's point", say);
+  result.predicted_peaks = predictedPeaks(cases, start, options.limits, "stage 1's point", say);
 
-  Stage2Options s2 = stage2Options(arm, plant, scenarios, *bounds, options, result, say);
-  if (options.limits.any()) stretchStarts(plant, scenarios, *bounds, start, s2, pool, say);
-  result.stage2 = runStage2(plant, scenarios, start, s2, pool);
+  Stage2Options s2 = stage2Options(arm, cases, *bounds, options, result, say);
+  if (options.limits.any()) stretchStarts(cases, *bounds, start, s2, pool, say);
+  result.stage2 = runStage2(cases, start, s2, pool);
   if (cancelled()) result.interrupted = "in stage 2 (the best candidate simulated so far is kept, unverified)";
   say("stage 2 (NLopt): worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
@@ -389,7 +481,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
 
   splitAndCheck(arm, K_conditions, scenarios, options, result);
   result.predicted = surrogate.predict(result.gains);
-  result.tuned_peaks = predictedPeaks(plant, scenarios, result.stage2->best, options.limits, "the tuned gains", say);
+  result.tuned_peaks = predictedPeaks(cases, result.stage2->best, options.limits, "the tuned gains", say);
 
   // Step 6: stage 3, the full simulator on the tuning and the held-out scenarios.
   VerificationOptions v;
@@ -401,12 +493,17 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   v.run.cancel = options.cancel;
   result.verification = verifyGains(plant, result.gains, scenarios, held_out, v, pool);
   say(result.verification->briefReport());
-  if (cancelled()) {
-    result.interrupted = "in verification (the tuned gains are kept, their verification is incomplete)";
-    return finish(result);
-  }
+  const char* incomplete = "in verification (the tuned gains are kept, their verification is incomplete)";
+  if (cancelled()) return result.interrupted = incomplete, finish(result);
 
   judgeVerification(options, result);
+  if (robust) {
+    verifyRobust(arm, scenarios, held_out, options, v, result, pool, say);
+    if (cancelled()) return result.interrupted = incomplete, finish(result);
+    judgeRobust(options, result);
+    if (options.robust.compare_nominal) compareNominal(arm, scenarios, held_out, options, v, result, pool, say);
+    if (cancelled()) result.robustness->nominal.reset();  // a comparison cut short compares nothing
+  }
   return finish(result);
 }
 
@@ -424,6 +521,7 @@ nlohmann::json TuneResult::toJson() const {
   if (predicted && tuned_peaks) j["predicted"]["peaks"] = tuned_peaks->toJson(limits);
   if (stage1 && predicted_peaks) j["stage1_predicted_peaks"] = predicted_peaks->toJson(limits);
   j["verification"] = verification ? verification->toJson() : nlohmann::json();
+  j["robustness"] = robustness ? robustness->toJson(gainsJson) : nlohmann::json();
   j["stages"] = {{"ipopt", stage1 ? stage1->toJson() : nlohmann::json()},
                  {"nlopt", stage2 ? stage2->toJson() : nlohmann::json()}};
   j["warnings"] = warnings;
@@ -452,6 +550,7 @@ std::string TuneResult::briefReport() const {
   s << ", ramp " << gains.ramp << " s";
   if (gains.ramp_speed.size()) s << " at most " << vectorText(gains.ramp_speed) << " rad/s";
   if (verification) s << "\n" << verification->briefReport();
+  if (robustness) s << "\n" << robustness->briefReport();
   for (const auto& w : warnings) s << "\nWARNING: " << w;
   return s.str();
 }
@@ -470,6 +569,9 @@ std::string TuneResult::fullReport() const {
       s << "  " << d.algorithm << ": " << d.evaluations << " evaluations, best " << d.best << ", stopped: " << d.stop << "\n";
   }
   if (verification) s << verification->fullReport() << "\n";
+  if (robustness && robustness->plants) s << "robust gains, " << robustness->plants->fullReport();
+  if (robustness && robustness->nominal && robustness->nominal->plants)
+    s << "nominal optimum, " << robustness->nominal->plants->fullReport();
   s << "(" << seconds << " s)";
   return s.str();
 }

@@ -26,6 +26,7 @@
 #include "tuner/surrogate.hpp"
 #include "tuner/feasible_start.hpp"
 #include "tuner/peak_prediction.hpp"
+#include "tuner/robustness.hpp"
 #include "tuner/verification.hpp"
 
 namespace ejtune {
@@ -67,6 +68,8 @@ struct TuneOptions {
   double max_horizon = 240.0;             ///< verification: longest horizon per scenario [s]
   unsigned threads = 0;                   ///< simulation threads (0: all cores)
   bool progress = false;                  ///< progress lines on stderr
+  /// With an uncertain arm: the plants of robust tuning and of its verification (robustness.hpp).
+  RobustOptions robust;
   /// Set to stop (Ctrl-C): the stage running ends at its next check, the result keeps what was
   /// finished (the best gains so far, unverified) and says where it stopped.
   const std::atomic<bool>* cancel = nullptr;
@@ -87,6 +90,7 @@ struct TuneResult {
   std::optional<Stage1Result> stage1;
   std::optional<Stage2Result> stage2;
   std::optional<VerificationResult> verification;
+  std::optional<RobustnessReport> robustness;  ///< an uncertain arm: the plants, the nominal optimum beside
   std::vector<std::string> warnings;      ///< everything a user must not miss (relaxed mode: failures)
   std::string interrupted;                ///< the stage the run was stopped in ("" when it ran to the end)
   double seconds = 0.0;

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# Robust tuning (issue 12, item 5): the seed arm at the medium stiffness with "up to 3 kg at the
+# tip, springs ±15 %", strict. Checked from outside ejtune:
+#   - α used ≥ the worst-case α in closed form (the arm straight up with 3 kg at the tip:
+#     W_km = g0 Σ_{j≥max(k,m)} A_j, A_j = m_j l_j/2 + l_j (Σ_{i>j} m_i + m_p), α = λ_max(W));
+#   - (a)–(d) recomputed here from the gains with the softest springs 0.85 K;
+#   - the gains re-simulated in the independent SciPy reference on plants this script draws
+#     itself (its own generator and seed; the payload merged into link 3 by the parallel-axis
+#     rule, the springs scaled), the two corners among them: every one converges, t_c ≤ 15 s;
+#   - the nominal optimum reported beside it fails on the heavy, soft corner (ejtune's plant
+#     verification) and is faster on the nominal plant: robustness has a cost, and it is reported.
+# Usage: tune_robust.sh EJTUNE SOURCE_DIR
+set -euo pipefail
+ejtune="$1"; src="$2"
+arm="$src/arms/seed-3r.yaml"
+work="$(mktemp -d "${TMPDIR:-/tmp}/tune_robust.XXXXXX")"
+trap 'rm -rf "$work"' EXIT
+K=2100,4500,1500
+
+"$ejtune" tune "$arm" --stiffness $K --payload 0:3 --stiffness-tolerance 0.15 --quiet --json \
+  --out "$work/tune" > "$work/tune.json"
+test -s "$work/tune/plants.csv"
+
+/usr/bin/python3 - "$src" "$work" <<'PY'
+import concurrent.futures, json, random, sys
+import numpy as np
+sys.path.insert(0, f"{sys.argv[1]}/tests/cli/lib")
+from scipy_reference import SEED_Q0, SEED_QD, Reference
+src, work = sys.argv[1:3]
+j = json.load(open(f"{work}/tune.json"))
+g = j["gains"]
+assert j["mode"] == "strict" and j["feasible"] is True, j["reason"]
+
+# α ≥ the worst case (3 kg), in closed form.
+m, l, g0 = [10.0, 7.5, 5.0], [1.0, 1.0, 1.0], 9.81
+A = [m[i] * l[i] / 2 + l[i] * (sum(m[i + 1:]) + 3.0) for i in range(3)]
+alpha_3kg = max(np.linalg.eigvalsh(np.array([[g0 * sum(A[max(k, i):]) for i in range(3)] for k in range(3)])))
+assert j["alpha"] >= alpha_3kg * (1 - 1e-12) and j["alpha"] <= alpha_3kg * 1.01, (j["alpha"], alpha_3kg)
+
+# (a)–(d) with the softest springs, recomputed from the gains.
+K_soft = 0.85 * np.array([2100.0, 4500.0, 1500.0])
+gamma, beta, alpha = g["gamma"], g["beta"], alpha_3kg
+assert K_soft.min() > gamma * alpha, (K_soft.min(), gamma * alpha)      # (a)
+assert min(g["kp"]) > alpha                                              # (b)
+assert gamma > 2                                                         # (c)
+assert 0 < beta < (gamma - 2) / (2 * gamma)                              # (d)
+assert j["conditions"]["all_hold"] is True
+
+# ejtune's own account: tuned on 4 plants (the corners first), verified on 8, all converge.
+r = j["robustness"]
+assert [p["plant"] for p in r["tuning_plants"]][:2] == ["heaviest+softest", "lightest+stiffest"], r["tuning_plants"]
+assert len(r["tuning_plants"]) == 4 and r["verification"]["count"] == 8
+assert r["verification"]["converged"] == 8, r["verification"]["worst_plant"]
+# The nominal optimum: faster on the nominal plant, not converging on the heavy, soft corner.
+n = r["nominal_optimum"]
+assert n["verification"]["per_plant"][0]["plant"] == "heaviest+softest"
+assert n["verification"]["per_plant"][0]["converged"] < n["verification"]["per_plant"][0]["scenarios"]
+assert n["worst_time"] is None
+assert n["nominal_plant_worst_time"] < r["nominal_plant_worst_time"] and r["cost"] > 0, (n, r["cost"])
+
+# Plants drawn here, independently of ejtune's sampler: both corners and four uniform ones.
+rng = random.Random(20261216)
+plants = [(3.0, [0.85] * 3), (0.0, [1.15] * 3)]
+plants += [(rng.uniform(0, 3), [rng.uniform(0.85, 1.15) for _ in range(3)]) for _ in range(4)]
+
+def run(k):
+    mp, s = plants[k]
+    mass = 5.0 + mp
+    com = (5.0 * 0.5 + mp * 1.0) / mass
+    inertia = 5.0 / 12 + 5.0 * (com - 0.5) ** 2 + mp * (1.0 - com) ** 2
+    path = f"{work}/plant{k}.yaml"
+    with open(path, "w") as f:
+        f.write("name: seed-3r-plant\nlinks:\n  - {length: 1.0, mass: 10.0}\n  - {length: 1.0, mass: 7.5}\n"
+                f"  - {{length: 1.0, mass: {mass!r}, com: {com!r}, inertia: {inertia!r}}}\n"
+                "joints:\n  stiffness: [2100, 4500, 1500]\n  rotor_inertia: [1, 1, 1]\n")
+    stiffness = ",".join(repr(x * k0) for x, k0 in zip(s, [2100.0, 4500.0, 1500.0]))
+    window = max(2 * g["period"], 2.0)
+    return Reference(src, path, stiffness).run(g["kp"], g["kd"], g["beta"], g["period"], g["ramp"],
+                                               SEED_Q0, SEED_QD, 15.0 + 2 * window + 2)
+
+with concurrent.futures.ThreadPoolExecutor(2) as pool:
+    results = list(pool.map(run, range(len(plants))))
+for (mp, s), res in zip(plants, results):
+    assert res["converged"] and res["convergence_time"] <= 15.0, (mp, s, res.get("convergence_time"))
+worst = max(res["convergence_time"] for res in results)
+for (mp, s), res in zip(plants, results):
+    print(f"  plant payload {mp:.3f} kg, stiffness scales {[round(x, 3) for x in s]}: t_c {res['convergence_time']:.3f} s", file=sys.stderr)
+print(f"tune_robust: α {j['alpha']:.4f} (closed form {alpha_3kg:.4f}); SciPy on {len(plants)} plants drawn here: "
+      f"all converge, worst t_c {worst:.2f} s; ejtune over its 8 plants {r['worst_time']:.2f} s; nominal optimum "
+      f"{n['nominal_plant_worst_time']:.2f} s on the nominal plant vs robust {r['nominal_plant_worst_time']:.2f} s, "
+      f"not converging on the corner; tune {j['seconds']:.1f} s")
+PY
+
+# Robust-tuning flags without an uncertainty, or out of range: exit 2, the flag named.
+for args in "--plants 4" "--tuning-plants 2" "--payload 0:3 --plants 0" "--payload 0:3 --tuning-plants 1000"; do
+  set +e
+  # shellcheck disable=SC2086
+  "$ejtune" tune "$arm" $args --out "$work/bad" > /dev/null 2> "$work/err"
+  rc=$?
+  set -e
+  flag=$(echo "$args" | grep -o -- '--[a-z-]*plants')
+  [[ $rc -eq 2 ]] || { echo "FAIL: tune $args exited $rc (want 2)"; exit 1; }
+  grep -qF -- "$flag" "$work/err" || { echo "FAIL: tune $args: no $flag in: $(cat "$work/err")"; exit 1; }
+  [[ ! -e "$work/bad" ]] || { echo "FAIL: tune $args wrote --out"; exit 1; }
+done
+echo "tune_robust: ok"

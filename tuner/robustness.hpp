@@ -1,0 +1,66 @@
+// Robust tuning (SPEC §5 "Uncertainty", issue 12): when the arm carries an uncertainty, stage 2
+// minimises the worst convergence time over the tuning scenarios × a small plant set — the two
+// corners that matter (heaviest payload and links with the softest springs, lightest with the
+// stiffest), then seeded random plants — and the result is verified on plants it was not tuned
+// on (random ones of another seed, beside the corners again). What robustness costs is reported
+// beside it: the gains a nominal tuning (the arm without its uncertainty) gives, and how those
+// fare on the same plants.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/gain_set.hpp"
+#include "model/arm.hpp"
+#include "model/elastic_plant.hpp"
+#include "tuner/plant_verification.hpp"
+#include "tuner/tuning_cases.hpp"
+
+namespace ejtune {
+
+struct RobustOptions {
+  int tuning_plants = 4;          ///< plants stage 2 tunes on: the two corners, then random ones
+  int verification_plants = 8;    ///< plants of the verification: the corners, then random ones
+  std::uint64_t plant_seed = 1;   ///< seed of the tuning plants; the verification's is plant_seed + 1
+  bool compare_nominal = true;    ///< also tune the nominal plant alone and verify that on the plants
+  /// Longest horizon of the nominal gains' runs on the plants [s]: gains that do not converge on
+  /// a corner would otherwise each run to the verification's cap (240 s).
+  double nominal_max_horizon = 60.0;
+};
+
+/// The plants stage 2 simulates on, owned: the concrete plants of a named plant set.
+struct TuningPlants {
+  std::vector<NamedPlant> named;
+  std::vector<std::unique_ptr<ElasticJointPlant>> plants;
+  /// The cases: every scenario on every plant.
+  TuningCases cases(const std::vector<Scenario>& scenarios) const;
+};
+
+/// The first `count` plants of the set of `seed` (plantSet), built for `model`.
+TuningPlants tuningPlants(const Arm& arm, DriveModel model, int count, std::uint64_t seed);
+
+/// Where the nominal optimum stands beside the robust one.
+struct NominalComparison {
+  GainSet gains;                           ///< what `tune` gives on the arm without its uncertainty
+  std::optional<double> nominal_worst_time;  ///< its worst t_c on the nominal plant (tuning scenarios)
+  std::optional<PlantVerification> plants;  ///< the same gains on the verification plants
+  std::string note;                        ///< when there is no comparison: why
+};
+
+struct RobustnessReport {
+  std::vector<NamedPlant> tuning_plants;
+  std::optional<PlantVerification> plants;  ///< the robust gains on the verification plants
+  std::optional<double> robust_nominal_worst_time;  ///< the robust gains on the nominal plant (tuning scenarios)
+  std::optional<NominalComparison> nominal;
+  /// {"tuning_plants": [...], "verification": {…PlantVerification…}, "nominal_plant_worst_time",
+  ///  "nominal_optimum": {"gains", "nominal_plant_worst_time", "verification"}, "cost"}.
+  nlohmann::json toJson(const std::function<nlohmann::json(const GainSet&)>& gains_json) const;
+  std::string briefReport() const;
+};
+
+}  // namespace ejtune
