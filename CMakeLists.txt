@@ -28,6 +28,7 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)  # urdfdom's XML reader: the lines of errors
 # Every shared library costs each process its loading and page faults (issue 2: `simulate` is
 # timed as a whole process). Where Debian ships a static archive of a C library, or of yaml-cpp,
 # link that: GMP and MPFR (through CGAL, used only by `region`) and yaml-cpp.
@@ -92,7 +93,7 @@ function(ejtune_plugin target source)
   target_link_libraries(${target} PRIVATE ${ARGN})
   set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
-ejtune_plugin(ejtune_urdfdom model/urdfdom/urdf_plugin.cpp PkgConfig::URDFDOM)
+ejtune_plugin(ejtune_urdfdom model/urdfdom/urdf_plugin.cpp PkgConfig::URDFDOM PkgConfig::TINYXML)
 ejtune_plugin(ejtune_ipopt tuner/ipopt/ipopt_plugin.cpp PkgConfig::IPOPT)
 target_compile_definitions(ejtune_model PRIVATE EJTUNE_URDF_PLUGIN_BUILD_PATH="$<TARGET_FILE:ejtune_urdfdom>")
 add_dependencies(ejtune_model ejtune_urdfdom)

@@ -44,9 +44,18 @@ class ChainBuilder {
   ChainBuilder(std::string urdf_path, std::string arm_file)
       : urdf_path_(std::move(urdf_path)), arm_file_(std::move(arm_file)) {}
 
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(arm_file_, 0, "urdf", urdf_path_ + ": " + what);
+  // An error in the URDF: its file, the line of the element at fault and the field there
+  // (e.g. link[base].inertial.mass); the arm file that names the URDF in the message.
+  [[noreturn]] void fail(const std::string& what, int line = 0, const std::string& field = "robot") const {
+    throw InputError(urdf_path_, line > 0 ? line : robot_line_, field, what + " (the URDF of " + arm_file_ + ")");
   }
+  [[noreturn]] void fail(const UrdfLink& link, const std::string& field, const std::string& what) const {
+    fail(what, link.line, "link[" + link.name + "]." + field);
+  }
+  [[noreturn]] void fail(const UrdfJoint& joint, const std::string& field, const std::string& what) const {
+    fail(what, joint.line, "joint[" + joint.name + "]." + field);
+  }
+  void setRobotLine(int line) { robot_line_ = line; }
 
   // Adds a link's inertial (given in its own frame, placed by `where` in the body frame) to the
   // body that one joint moves.
@@ -54,14 +63,14 @@ class ChainBuilder {
     if (!link.inertial) return;
     const UrdfInertial& in = *link.inertial;
     if (!std::isfinite(in.mass) || in.mass < 0.0)
-      fail("link '" + link.name + "' has a negative or non-finite mass");
+      fail(link, "inertial.mass", "link '" + link.name + "' has a negative or non-finite mass");
     if (in.mass == 0.0) return;
     Eigen::Matrix3d I;
     I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-    if (!I.allFinite()) fail("link '" + link.name + "' has a non-finite inertia");
+    if (!I.allFinite()) fail(link, "inertial.inertia", "link '" + link.name + "' has a non-finite inertia");
     const double scale = std::max(I.diagonal().cwiseAbs().maxCoeff(), 1e-300);
     if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues().minCoeff() < -1e-9 * scale)
-      fail("link '" + link.name + "' has an inertia that is not positive semi-definite");
+      fail(link, "inertial.inertia", "link '" + link.name + "' has an inertia that is not positive semi-definite");
     const Placement frame = where.then(fromPose(in.origin));  // inertial frame in the body frame
     const Eigen::Vector3d com = frame.translation;
     const Eigen::Matrix3d inertia = frame.rotation * I * frame.rotation.transpose();
@@ -103,45 +112,46 @@ class ChainBuilder {
           const UrdfJoint& joint = model.joints[j];
           const Placement origin = p.where.then(fromPose(joint.origin));
           const int child = model.link(joint.child);
-          if (child < 0) fail("joint '" + joint.name + "' names a missing child link");
+          if (child < 0) fail(joint, "child", "joint '" + joint.name + "' names a missing child link");
           switch (joint.type) {
             case UrdfJoint::Type::fixed:
               stack.push_back({child, origin});
               break;
             case UrdfJoint::Type::revolute:
             case UrdfJoint::Type::continuous:
-              if (joint.mimic) fail("joint '" + joint.name + "' mimics another joint; a serial chain of independent joints is needed");
+              if (joint.mimic)
+                fail(joint, "mimic", "joint '" + joint.name + "' mimics another joint; a serial chain of independent joints is needed");
               if (next != nullptr)
-                fail("not a serial chain: joints '" + next->name + "' and '" + joint.name +
+                fail(joint, "parent", "not a serial chain: joints '" + next->name + "' and '" + joint.name +
                      "' both leave link '" + link.name + "' (or links fixed to it)");
               next = &joint;
               next_where = origin;
               break;
             default:
-              fail("joint '" + joint.name + "' is of type " + typeName(joint.type) +
+              fail(joint, "type", "joint '" + joint.name + "' is of type " + typeName(joint.type) +
                    "; only revolute and continuous joints are supported (fixed joints are merged)");
           }
         }
       }
       if (next == nullptr) break;
       if (static_cast<int>(joints.size()) == kMaxDof)
-        fail("more than " + std::to_string(kMaxDof) + " revolute joints");
+        fail(*next, "type", "more than " + std::to_string(kMaxDof) + " revolute joints");
       SpatialJointDescription d;
       d.name = next->name;
       d.origin_rotation = next_where.rotation;
       d.origin_translation = next_where.translation;
       d.axis = Eigen::Vector3d(next->axis[0], next->axis[1], next->axis[2]);
-      if (!(d.axis.norm() > 1e-12) || !d.axis.allFinite()) fail("joint '" + next->name + "' has a zero axis");
+      if (!(d.axis.norm() > 1e-12) || !d.axis.allFinite()) fail(*next, "axis", "joint '" + next->name + "' has a zero axis");
       d.axis.normalize();
       double lo = -std::numeric_limits<double>::infinity();
       double hi = std::numeric_limits<double>::infinity();
       const bool has_limit = next->type == UrdfJoint::Type::revolute;
       if (has_limit) {
-        if (!next->has_limit) fail("revolute joint '" + next->name + "' has no <limit>");
+        if (!next->has_limit) fail(*next, "limit", "revolute joint '" + next->name + "' has no <limit>");
         lo = next->lower;
         hi = next->upper;
         if (!(lo < hi) || !std::isfinite(lo) || !std::isfinite(hi))
-          fail("revolute joint '" + next->name + "' needs finite limits with lower < upper");
+          fail(*next, "limit", "revolute joint '" + next->name + "' needs finite limits with lower < upper");
       }
       joints.push_back(d);
       lower.push_back(lo);
@@ -156,8 +166,9 @@ class ChainBuilder {
     }
     if (joints.empty()) fail("has no revolute or continuous joint");
     if (!rotor_mass.empty() && rotor_mass.size() != joints.size())
-      fail("rotor_mass has " + std::to_string(rotor_mass.size()) + " entries for " +
-           std::to_string(joints.size()) + " joints");
+      throw InputError(arm_file_, 0, "joints.rotor_mass",
+                       std::to_string(rotor_mass.size()) + " entries for the " + std::to_string(joints.size()) +
+                           " joints of " + urdf_path_);
 
     UrdfChainInfo info;
     try {
@@ -192,6 +203,7 @@ class ChainBuilder {
 
   std::string urdf_path_;
   std::string arm_file_;
+  int robot_line_ = 0;
 };
 
 }  // namespace
@@ -203,8 +215,10 @@ UrdfChainInfo loadUrdfChain(const std::string& urdf_path, double gravity,
 
   // A missing plug-in is an installation problem, not bad input: its runtime_error goes up as is.
   const UrdfDocument model = parseUrdf(text);
+  builder.setRobotLine(model.error_line);
   if (!model.valid)
-    builder.fail("not a valid URDF" + (model.messages.empty() ? std::string() : ": " + model.messages));
+    builder.fail("not a valid URDF" + (model.messages.empty() ? std::string() : ": " + model.messages),
+                 model.error_line, model.xml_error ? "xml" : model.error_field.empty() ? "robot" : model.error_field);
   return builder.build(model, gravity, rotor_mass);
 }
 

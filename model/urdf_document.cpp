@@ -18,6 +18,8 @@ UrdfDocument parseUrdf(const std::string& text) {
   if (shape.max_depth > kUrdfMaxDepth || shape.count_line > 0) {
     UrdfDocument doc;
     doc.valid = false;
+    doc.xml_error = true;
+    doc.error_line = shape.max_depth > kUrdfMaxDepth ? shape.deepest_line : static_cast<int>(shape.count_line);
     doc.messages = shape.max_depth > kUrdfMaxDepth
                        ? "line " + std::to_string(shape.deepest_line) + ": XML elements nested deeper than " +
                              std::to_string(kUrdfMaxDepth) + " (a URDF needs about 5)"

@@ -32,17 +32,22 @@ struct UrdfJoint {
   bool has_limit = false;  ///< a <limit> element
   double lower = 0.0, upper = 0.0;
   double effort = 0.0, velocity = 0.0;  ///< <limit effort velocity>; 0 where not given
+  int line = 0;  ///< the line of its <joint> element (0: not known)
 };
 
 struct UrdfLink {
   std::string name;
   std::optional<UrdfInertial> inertial;
   std::vector<int> child_joints;  ///< indices into UrdfDocument::joints, in urdfdom's order
+  int line = 0;  ///< the line of its <link> element (0: not known)
 };
 
 struct UrdfDocument {
   bool valid = false;        ///< urdfdom parsed it
   std::string messages;      ///< urdfdom's errors and warnings, "; "-separated
+  int error_line = 0;        ///< where the XML is malformed, or the <robot> line (0: not known)
+  std::string error_field;   ///< the element urdfdom's message names, e.g. "joint[j1]" (else empty)
+  bool xml_error = false;    ///< not even XML, or XML beyond the limits below (error_line says where)
   std::vector<UrdfLink> links;
   std::vector<UrdfJoint> joints;
   int root = -1;             ///< index into links
@@ -64,7 +69,7 @@ UrdfDocument parseUrdf(const std::string& text);
 inline constexpr int kUrdfMaxDepth = 64;
 inline constexpr long kUrdfMaxElements = 100000;
 
-inline constexpr int kUrdfPluginVersion = 2;  // 2: joint effort and velocity
+inline constexpr int kUrdfPluginVersion = 3;  // 2: joint effort and velocity; 3: lines
 using UrdfPluginParse = void (*)(const std::string&, UrdfDocument&);
 
 }  // namespace ejtune

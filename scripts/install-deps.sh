@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libnlopt-dev libnlopt-cxx-dev coinor-libipopt-dev
   libcgal-dev libgmp-dev libmpfr-dev
-  liburdfdom-dev liburdfdom-headers-dev
+  liburdfdom-dev liburdfdom-headers-dev libtinyxml-dev   # TinyXML: the reader urdfdom uses; ejtune asks it for lines
   libmujoco-dev   # MuJoCo: the independent reference simulator for URDF arms (bench/reference/)
   gnuplot-nox chromium
   python3 python3-numpy python3-scipy python3-yaml hyperfine

@@ -1,3 +1,4 @@
+#include <algorithm>
 // Loading URDF arms (SPEC §1, §9): the seed arm written as a URDF is the planar model; fixed
 // joints merge; the iiwa loads with its limits; everything else is a clear InputError.
 #include <gtest/gtest.h>
@@ -178,8 +179,60 @@ void expectInputError(const std::string& urdf_text, const std::string& needle) {
     loadUrdfChain(path, 9.81, {}, "my-arm.yaml");
     ADD_FAILURE() << "no error for " << needle;
   } catch (const InputError& e) {
-    EXPECT_EQ(e.where(), "my-arm.yaml");
+    // The URDF is where the error is; the arm file that names it is in the message.
+    EXPECT_EQ(e.where(), path);
+    // Every error has a line, but XML that TinyXML cannot place, which says so.
+    if (e.line() == 0) EXPECT_NE(std::string(e.what()).find("gives no line"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("my-arm.yaml"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+// The 1-based line of the first occurrence of `needle` in `text`, counted here.
+int lineOf(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  return at == std::string::npos ? 0 : 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+// Issue 15: a URDF error names the line of the element at fault and the field there.
+TEST(UrdfChain, ErrorsNameTheLineAndTheFieldOfTheElementAtFault) {
+  struct Case {
+    std::string urdf, element, field;
+  };
+  const std::string head = "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"a\"/>\n";
+  const std::string joint =
+      "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n"
+      "    <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n  </joint>\n";
+  const std::vector<Case> cases = {
+      // A negative mass: the <link> of that mass, field inertial.mass.
+      {head + joint + "  <link name=\"b\">\n    <inertial><mass value=\"-2\"/>\n"
+                      "      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n  </link>\n</robot>\n",
+       "<link name=\"b\">", "link[b].inertial.mass"},
+      // A prismatic joint (urdfdom accepts it, the chain does not): the <joint>, field type.
+      {head + "  <joint name=\"j\" type=\"prismatic\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n"
+              "    <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n  </joint>\n  <link name=\"b\"/>\n</robot>\n",
+       "<joint name=\"j\"", "joint[j].type"},
+      // A revolute joint without <limit>: urdfdom refuses it and names the joint in brackets.
+      {head + "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n"
+              "  </joint>\n  <link name=\"b\"/>\n</robot>\n",
+       "<joint name=\"j\"", "joint[j]"},
+      // Malformed XML: the line TinyXML stops at.
+      {head + joint + "  <link name=\"b\">\n</robot>\n", "</robot>", "xml"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.field);
+    const std::string path = writeTemp("lines.urdf", c.urdf);
+    try {
+      loadUrdfChain(path, 9.81, {}, "lines.yaml");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), path);
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      if (c.field == "xml")  // TinyXML reports where it gave up: the end of the element left open, or later
+        EXPECT_GE(e.line(), lineOf(c.urdf, "<link name=\"b\">")) << e.what();
+      else
+        EXPECT_EQ(e.line(), lineOf(c.urdf, c.element)) << e.what();
+    }
   }
 }
 

@@ -1,9 +1,12 @@
 // The urdfdom plug-in (see model/plugin.hpp for why it is one): parses URDF text with urdfdom,
 // capturing its console messages, and copies what a serial chain needs into a UrdfDocument.
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <exception>
+#include <map>
+#include <utility>
 
 #include "model/urdf_document.hpp"
 
@@ -80,7 +83,61 @@ extern "C" int ejtune_parse_urdf_version() { return ejtune::kUrdfPluginVersion; 
 
 namespace {
 
+// The lines of the <link> and <joint> elements by name, and where <robot> starts: urdfdom keeps
+// none, so its messages and the chain builder's cannot say where. TinyXML is the reader urdfdom
+// itself uses (a first, separate pass: malformed XML is reported here, with its line).
+struct XmlLines {
+  int robot = 0;
+  std::map<std::string, int> links, joints;
+};
+
+bool readLines(const std::string& text, UrdfDocument& doc, XmlLines& lines) {
+  TiXmlDocument xml;
+  xml.Parse(text.c_str());
+  if (xml.Error()) {
+    doc.error_line = xml.ErrorRow() > 0 ? xml.ErrorRow() : 0;
+    doc.xml_error = true;
+    doc.messages = std::string("malformed XML: ") + xml.ErrorDesc() +
+                   (doc.error_line > 0 ? "" : " (TinyXML gives no line for this one)");
+    return false;
+  }
+  const TiXmlElement* robot = xml.RootElement();
+  if (!robot) return true;
+  lines.robot = robot->Row();
+  for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (!name) continue;
+    if (e->ValueStr() == "link") lines.links.emplace(name, e->Row());
+    if (e->ValueStr() == "joint") lines.joints.emplace(name, e->Row());
+  }
+  return true;
+}
+
+// urdfdom names what it rejects in brackets ("Joint [j1] is of type PRISMATIC without limits",
+// "child link [x] of joint [j2] not found"): the first bracketed name that is a joint or a link
+// of the file gives the line and the field.
+void blame(UrdfDocument& doc, const XmlLines& lines) {
+  for (std::size_t open = doc.messages.find('['); open != std::string::npos; open = doc.messages.find('[', open + 1)) {
+    const std::size_t close = doc.messages.find(']', open);
+    if (close == std::string::npos) return;
+    const std::string name = doc.messages.substr(open + 1, close - open - 1);
+    const bool joint = doc.messages.compare(open >= 6 ? open - 6 : 0, 6, "joint ") == 0 ||
+                       doc.messages.compare(open >= 6 ? open - 6 : 0, 6, "Joint ") == 0;
+    const std::map<std::string, int>* order[2] = {&lines.links, &lines.joints};
+    if (joint) std::swap(order[0], order[1]);
+    for (const auto* map : order)
+      if (auto at = map->find(name); at != map->end()) {
+        doc.error_line = at->second;
+        doc.error_field = std::string(map == &lines.joints ? "joint[" : "link[") + name + "]";
+        return;
+      }
+  }
+}
+
 void parse(const std::string& text, UrdfDocument& doc) {
+  XmlLines lines;
+  if (!readLines(text, doc, lines)) return;
+  doc.error_line = lines.robot;
   CapturedConsole console;
   urdf::ModelInterfaceSharedPtr model;
   try {
@@ -91,8 +148,13 @@ void parse(const std::string& text, UrdfDocument& doc) {
   if (model) {
     copy(*model, doc);
     doc.valid = true;
+    for (auto& link : doc.links)
+      if (auto at = lines.links.find(link.name); at != lines.links.end()) link.line = at->second;
+    for (auto& joint : doc.joints)
+      if (auto at = lines.joints.find(joint.name); at != lines.joints.end()) joint.line = at->second;
   }
   doc.messages = console.messages;
+  if (!doc.valid) blame(doc, lines);
 }
 
 }  // namespace
