@@ -25,6 +25,7 @@ CASES=(
   "medium strict, torque limit 1571,439,1047|2100,4500,1500|--mode strict --torque-limit 1571,439,1047|200 150 0.3"
   "high strict|14210,29800,13500|--mode strict|600,500,400 200 0.47"
   "low relaxed|1500,1000,500|--mode relaxed|7.5,5,0.75 2000,1000,800 1/400"
+  "medium strict, robust: payload 0:3, springs ±15 %|2100,4500,1500|--mode strict --payload 0:3 --stiffness-tolerance 0.15|200 150 0.3"
 )
 
 echo "| scenario | seed gains' time [s] | tuned time [s] | speed-up | tuned peak torque [Nm] | conditions | tune wall [s] | tune CPU [s] |"
