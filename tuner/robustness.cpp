@@ -30,6 +30,8 @@ nlohmann::json RobustnessReport::toJson(const std::function<nlohmann::json(const
   j["tuning_plants"] = nlohmann::json::array();
   for (const NamedPlant& p : tuning_plants)
     j["tuning_plants"].push_back({{"plant", p.name}, {"parameters", p.parameters.toJson()}});
+  j["added_plant"] = added_plant ? nlohmann::json(*added_plant) : nlohmann::json();
+  j["probe_worst_time"] = optionalNumber(probe_worst_time);
   j["verification"] = plants ? plants->toJson() : nlohmann::json();
   j["nominal_plant_worst_time"] = optionalNumber(robust_nominal_worst_time);
   j["worst_time"] = plants ? optionalNumber(plants->worst_time) : nlohmann::json();
@@ -56,6 +58,7 @@ nlohmann::json RobustnessReport::toJson(const std::function<nlohmann::json(const
 std::string RobustnessReport::briefReport() const {
   std::ostringstream s;
   s << "robust: tuned on " << tuning_plants.size() << " plants";
+  if (added_plant) s << " (" << *added_plant << " joined after the probe)";
   if (plants) s << "; verified on " << plants->briefReport();
   if (robust_nominal_worst_time) s << "; on the nominal plant " << *robust_nominal_worst_time << " s";
   if (nominal) {

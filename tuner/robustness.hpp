@@ -28,6 +28,11 @@ struct RobustOptions {
   int verification_plants = 8;    ///< plants of the verification: the corners, then random ones
   std::uint64_t plant_seed = 1;   ///< seed of the tuning plants; the verification's is plant_seed + 1
   bool compare_nominal = true;    ///< also tune the nominal plant alone and verify that on the plants
+  /// After stage 2, its best gains run on this many more random plants (seed plant_seed + 2): the
+  /// worst of them, when slower than the tuned worst case, joins the tuning plants and stage 2
+  /// polishes on the larger set (one cutting-plane round of the minimax problem).
+  int probe_plants = 12;
+  long refine_evaluations = 300;  ///< the polish's budget (driver A alone)
   /// Longest horizon of the nominal gains' runs on the plants [s]: gains that do not converge on
   /// a corner would otherwise each run to the verification's cap (240 s).
   double nominal_max_horizon = 60.0;
@@ -53,7 +58,9 @@ struct NominalComparison {
 };
 
 struct RobustnessReport {
-  std::vector<NamedPlant> tuning_plants;
+  std::vector<NamedPlant> tuning_plants;   ///< as stage 2 ended (a probed plant may have joined)
+  std::optional<std::string> added_plant;  ///< the probed plant that joined, if one did
+  std::optional<double> probe_worst_time;  ///< the worst t_c of stage 2's first best on the probe plants
   std::optional<PlantVerification> plants;  ///< the robust gains on the verification plants
   std::optional<double> robust_nominal_worst_time;  ///< the robust gains on the nominal plant (tuning scenarios)
   std::optional<NominalComparison> nominal;

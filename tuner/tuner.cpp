@@ -6,6 +6,7 @@
 #include <functional>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "analysis/simulation_result.hpp"
@@ -36,6 +37,15 @@ constexpr double kStepsPerRadian = 2.0;
 constexpr double kMinStepsPerSecond = 600.0;
 // Stage 2's integrator tolerances (reason in stage2Options).
 constexpr double kStage2Tolerance = 1e-6;
+// The cutting-plane round of robust tuning (refineRobust): a probed plant joins when it is slower
+// than the tuned worst case by more than this [s] (stage 2's t_c moves by ~10 ms with its
+// tolerance); the polish scans 3 periods × 2 ramps around the best and may take this share of
+// stage 2's CPU budget.
+constexpr double kProbeMargin = 0.05;
+constexpr int kRefineScanPeriods = 3;
+constexpr int kRefineScanRamps = 2;
+constexpr double kRefineCpuShare = 0.35;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Stage 2's scan horizon rests on stage 1's prediction; without one, this many seconds [s]: the
 // seed arm's slowest strict optimum (low stiffness, relaxed) converges in about 8 s.
 constexpr double kUnpredictedTime = 10.0;
@@ -280,6 +290,68 @@ void stretchStarts(const TuningCases& cases, const SearchBounds& bounds, const C
   }
 }
 
+// Step 4c (an uncertain arm): one cutting-plane round of the minimax problem. Stage 2's best
+// runs on probe plants it has not seen (random ones of another seed); the slowest, when slower
+// than stage 2's worst case, joins the tuning plants and stage 2 polishes from the best on the
+// larger set (a small scan, driver A alone). t_c is not monotone in the parameters (an extra
+// iteration), so the worst plant of the box is seldom a corner (seed arm, medium K: 2.75 kg with
+// nominal springs took 13.9 s where the corners took 10.0 s).
+void refineRobust(const Arm& arm, const std::vector<Scenario>& scenarios, const TuneOptions& options, Stage2Options s2,
+                  TuningPlants& plants, TuneResult& result, ThreadPool& pool, const Say& say) {
+  const RobustOptions& r = options.robust;
+  if (r.probe_plants <= 0 || r.refine_evaluations <= 0 || !result.stage2->score.converged) return;
+  TuningPlants probe = tuningPlants(arm, options.model, 2 + r.probe_plants, r.plant_seed + 2);
+  const std::size_t first = 2;  // the corners are tuned on already
+  std::vector<const ElasticJointPlant*> probed;
+  for (std::size_t k = first; k < probe.plants.size(); ++k) probed.push_back(probe.plants[k].get());
+  const TuningCases probe_cases(probed, scenarios);
+  RunSettings run = s2.run;
+  run.adaptive = false;
+  run.min_horizon = run.max_horizon;  // runs end once converged (stop_when_converged)
+  std::vector<ScenarioOutcome> outcomes(probe_cases.size());
+  const GainSet loop = loopGains(result.stage2->best);
+  pool.parallelFor(outcomes.size(), [&](std::size_t k) {
+    outcomes[k] = runScenario(probe_cases.plant(k), loop, probe_cases.scenario(k), run);
+  });
+  const std::size_t m = scenarios.size();
+  double worst = -1.0;
+  std::size_t worst_plant = 0;
+  for (std::size_t p = 0; p < probed.size(); ++p)
+    for (std::size_t k = p * m; k < (p + 1) * m; ++k) {
+      const ScenarioOutcome& o = outcomes[k];
+      const double t = o.converged && !(o.limit_excess > 1e-9) ? *o.convergence_time : kInfinity;
+      if (t > worst) worst = t, worst_plant = p;
+    }
+  result.robustness->probe_worst_time = std::isfinite(worst) ? std::optional(worst) : std::nullopt;
+  const double tuned = *result.stage2->score.worst_time;
+  say("robust probe: stage 2's best on " + std::to_string(probed.size()) + " more plants: worst " +
+      (std::isfinite(worst) ? std::to_string(worst) + " s" : std::string("not converged")) + " on " +
+      probe.named[first + worst_plant].name + " (tuned worst case " + std::to_string(tuned) + " s)");
+  if (!(worst > tuned + kProbeMargin)) return;
+  plants.named.push_back(probe.named[first + worst_plant]);
+  plants.plants.push_back(std::move(probe.plants[first + worst_plant]));
+  result.robustness->added_plant = plants.named.back().name;
+  result.robustness->tuning_plants = plants.named;
+  s2.evaluations = r.refine_evaluations;
+  s2.global = false;
+  s2.alternatives.clear();
+  s2.scan_periods = kRefineScanPeriods;
+  s2.scan_ramps = kRefineScanRamps;
+  s2.max_cpu_seconds = kRefineCpuShare * options.stage2_cpu_seconds;
+  s2.predicted_time = std::isfinite(worst) ? worst : s2.predicted_time;
+  const Stage2Result first_pass = *result.stage2;
+  result.stage2 = runStage2(plants.cases(scenarios), first_pass.best, s2, pool);
+  result.stage2->evaluations += first_pass.evaluations;
+  result.stage2->seconds += first_pass.seconds;
+  result.stage2->start_score = first_pass.start_score;
+  result.stage2->alternative_scores = first_pass.alternative_scores;
+  std::vector<Stage2Driver> drivers = first_pass.drivers;
+  for (Stage2Driver d : result.stage2->drivers) d.algorithm = "refine " + d.algorithm, drivers.push_back(d);
+  result.stage2->drivers = drivers;
+  say("robust refinement on " + std::to_string(plants.plants.size()) + " plants: worst simulated " +
+      (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged"));
+}
+
 // Step 5: β, γ from the best loop — the smallest β for which (b) holds, the best γ for K — and
 // what `ejtune check --gamma γ --qd q_d --q0 q_0` prints for them (first scenario).
 void splitAndCheck(const Arm& arm, const Eigen::VectorXd& K_conditions, const std::vector<Scenario>& scenarios,
@@ -442,9 +514,9 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   // Robust tuning: stage 2 and the feasible starts simulate every scenario on the tuning plants
   // (robustness.hpp); stage 1's surrogate and the check stay on the nominal plant.
   const bool robust = !arm.uncertainty.empty();
-  const TuningPlants tuning_plants =
+  TuningPlants tuning_plants =
       robust ? tuningPlants(arm, options.model, options.robust.tuning_plants, options.robust.plant_seed) : TuningPlants{};
-  const TuningCases cases = robust ? tuning_plants.cases(scenarios) : TuningCases(plant, scenarios);
+  TuningCases cases = robust ? tuning_plants.cases(scenarios) : TuningCases(plant, scenarios);
   if (robust) {
     result.robustness = RobustnessReport{};
     result.robustness->tuning_plants = tuning_plants.named;
@@ -474,6 +546,10 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   Stage2Options s2 = stage2Options(arm, cases, *bounds, options, result, say);
   if (options.limits.any()) stretchStarts(cases, *bounds, start, s2, pool, say);
   result.stage2 = runStage2(cases, start, s2, pool);
+  if (robust && !cancelled()) {
+    refineRobust(arm, scenarios, options, s2, tuning_plants, result, pool, say);
+    cases = tuning_plants.cases(scenarios);
+  }
   if (cancelled()) result.interrupted = "in stage 2 (the best candidate simulated so far is kept, unverified)";
   say("stage 2 (NLopt): worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +

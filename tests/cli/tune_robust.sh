@@ -46,10 +46,12 @@ assert gamma > 2                                                         # (c)
 assert 0 < beta < (gamma - 2) / (2 * gamma)                              # (d)
 assert j["conditions"]["all_hold"] is True
 
-# ejtune's own account: tuned on 4 plants (the corners first), verified on 8, all converge.
+# ejtune's own account: tuned on the corners first, verified on 8 plants, all converge.
 r = j["robustness"]
 assert [p["plant"] for p in r["tuning_plants"]][:2] == ["heaviest+softest", "lightest+stiffest"], r["tuning_plants"]
-assert len(r["tuning_plants"]) == 4 and r["verification"]["count"] == 8
+# 4 plants, and a fifth when the probe found a slower one (the cutting-plane round).
+assert len(r["tuning_plants"]) == (5 if r["added_plant"] else 4), (r["tuning_plants"], r["added_plant"])
+assert r["verification"]["count"] == 8
 assert r["verification"]["converged"] == 8, r["verification"]["worst_plant"]
 # The nominal optimum: faster on the nominal plant, not converging on the heavy, soft corner.
 n = r["nominal_optimum"]
