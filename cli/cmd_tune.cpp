@@ -38,6 +38,8 @@ struct TuneFlags {
 
 /// Plants per tuning candidate and per verification: each multiplies the simulations.
 constexpr int kMaxTunePlants = 64;
+constexpr std::size_t kMaxRobustTuningRuns = 200;         ///< plants × tuning scenarios, per candidate
+constexpr std::size_t kMaxRobustVerificationRuns = 2000;  ///< plants × all scenarios
 
 /// Tuning simulates every tuning scenario for each of hundreds of candidates, and verifies every
 /// held-out one over a long horizon: more than this many is a budget error, not a day-long run.
@@ -118,6 +120,23 @@ int run(const TuneFlags& f) {
 
   const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
   const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.scenario.seed);
+  // Robust tuning simulates every tuning scenario on every tuning plant for each candidate, and
+  // verifies every scenario on every verification plant: the products are the budget.
+  if (!arm.uncertainty.empty()) {
+    const std::size_t tuning_runs = scenarios.size() * options.robust.tuning_plants;
+    const std::size_t verification_runs = (scenarios.size() + held_out.size()) * options.robust.verification_plants;
+    if (tuning_runs > kMaxRobustTuningRuns)
+      throw InputError("--tuning-plants", 0, "--tuning-plants",
+                       std::to_string(options.robust.tuning_plants) + " plants × " + std::to_string(scenarios.size()) +
+                           " tuning scenarios = " + std::to_string(tuning_runs) + " simulations per candidate; at most " +
+                           std::to_string(kMaxRobustTuningRuns) + " (fewer plants or scenarios)");
+    if (verification_runs > kMaxRobustVerificationRuns)
+      throw InputError("--plants", 0, "--plants",
+                       std::to_string(options.robust.verification_plants) + " plants × " +
+                           std::to_string(scenarios.size() + held_out.size()) + " scenarios = " +
+                           std::to_string(verification_runs) + " verification runs; at most " +
+                           std::to_string(kMaxRobustVerificationRuns) + " (use verify --plants for larger sets)");
+  }
   const std::string out = prepareOutDir(f.output);
 
   // Ctrl-C: the stage running ends at its next check (a simulation step, a stage-2 candidate),

@@ -94,7 +94,8 @@ print(f"tune_robust: α {j['alpha']:.4f} (closed form {alpha_3kg:.4f}); SciPy on
 PY
 
 # Robust-tuning flags without an uncertainty, or out of range: exit 2, the flag named.
-for args in "--plants 4" "--tuning-plants 2" "--payload 0:3 --plants 0" "--payload 0:3 --tuning-plants 1000"; do
+for args in "--plants 4" "--tuning-plants 2" "--payload 0:3 --plants 0" "--payload 0:3 --tuning-plants 1000" \
+            "--payload 0:3 --tuning-plants 64 --random 4" "--payload 0:3 --plants 64 --random 40"; do
   set +e
   # shellcheck disable=SC2086
   "$ejtune" tune "$arm" $args --out "$work/bad" > /dev/null 2> "$work/err"
