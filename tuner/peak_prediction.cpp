@@ -67,18 +67,20 @@ PredictedPeaks predictPeaks(const ElasticJointPlant& plant, const Scenario& scen
 PredictedPeaks predictPeaks(const ElasticJointPlant& plant, const std::vector<Scenario>& scenarios,
                             const Candidate& candidate) {
   PredictedPeaks worst;
-  for (const Scenario& s : scenarios) {
-    const PredictedPeaks p = predictPeaks(plant, s, candidate);
-    if (worst.torque.size() == 0) {
-      worst = p;
-      continue;
-    }
-    worst.torque = worst.torque.cwiseMax(p.torque);
-    worst.speed = worst.speed.cwiseMax(p.speed);
-    worst.spring_torque = worst.spring_torque.cwiseMax(p.spring_torque);
-    worst.first_ramp = std::max(worst.first_ramp, p.first_ramp);
-  }
+  for (const Scenario& s : scenarios) worst.takeWorst(predictPeaks(plant, s, candidate));
   return worst;
+}
+
+void PredictedPeaks::takeWorst(const PredictedPeaks& other) {
+  if (other.torque.size() == 0) return;
+  if (torque.size() == 0) {
+    *this = other;
+    return;
+  }
+  torque = torque.cwiseMax(other.torque);
+  speed = speed.cwiseMax(other.speed);
+  spring_torque = spring_torque.cwiseMax(other.spring_torque);
+  first_ramp = std::max(first_ramp, other.first_ramp);
 }
 
 }  // namespace ejtune

@@ -30,6 +30,8 @@ struct PredictedPeaks {
   double first_ramp = 0.0;        ///< S_1 [s]
   /// The largest predicted peak/limit − 1 over the limits and joints (−inf without limits).
   double excess(const ActuatorLimits& limits) const;
+  /// Per joint the larger of these and `other`'s (either may be empty: nothing predicted yet).
+  void takeWorst(const PredictedPeaks& other);
   /// {"torque", "speed", "spring_torque", "first_ramp", "within_limits"}.
   nlohmann::json toJson(const ActuatorLimits& limits) const;
 };

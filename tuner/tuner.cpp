@@ -213,17 +213,7 @@ Candidate stage1Step(const Arm& arm, const Eigen::VectorXd& K_conditions, const 
 PredictedPeaks predictedPeaks(const TuningCases& cases, const Candidate& candidate, const ActuatorLimits& limits,
                               const char* what, const Say& say) {
   PredictedPeaks p;
-  for (const ElasticJointPlant* plant : cases.plants) {
-    const PredictedPeaks q = predictPeaks(*plant, cases.scenarios, candidate);
-    if (p.torque.size() == 0) {
-      p = q;
-      continue;
-    }
-    p.torque = p.torque.cwiseMax(q.torque);
-    p.speed = p.speed.cwiseMax(q.speed);
-    p.spring_torque = p.spring_torque.cwiseMax(q.spring_torque);
-    p.first_ramp = std::max(p.first_ramp, q.first_ramp);
-  }
+  for (const ElasticJointPlant* plant : cases.plants) p.takeWorst(predictPeaks(*plant, cases.scenarios, candidate));
   say(std::string("predicted peaks of ") + what + ": torque " + vectorText(p.torque) + " Nm, speed " +
       vectorText(p.speed) + " rad/s, spring torque " + vectorText(p.spring_torque) + " Nm" +
       (limits.any() ? (p.excess(limits) > 0 ? " (above a limit)" : " (within the limits)") : ""));

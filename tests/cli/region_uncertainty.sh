@@ -26,7 +26,7 @@ seed=(--stiffness 2100,4500,1500 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2)
 import concurrent.futures, csv, json, sys
 import numpy as np
 sys.path.insert(0, f"{sys.argv[1]}/tests/cli/lib")
-from scipy_reference import SEED_Q0, SEED_QD, Reference
+from scipy_reference import SEED_Q0, SEED_QD, seed_plant
 src, work = sys.argv[1:3]
 j = json.load(open(f"{work}/region.json"))
 assert j["axes"]["x"]["name"] == "payload" and j["axes"]["y"]["name"] == "stiffness_tolerance", j["axes"]
@@ -58,25 +58,15 @@ def at(mp, tol):
 inside, outside = at(2.0, 0.1), at(8.0, 0.4)
 assert inside["converged"] == "1" and outside["converged"] == "0", (inside, outside)
 
-def corner(mp, scale, name):
-    mass = 5.0 + mp
-    com = (5.0 * 0.5 + mp * 1.0) / mass
-    inertia = 5.0 / 12 + 5.0 * (com - 0.5) ** 2 + mp * (1.0 - com) ** 2
-    path = f"{work}/{name}.yaml"
-    with open(path, "w") as f:
-        f.write("name: seed-3r-corner\nlinks:\n  - {length: 1.0, mass: 10.0}\n  - {length: 1.0, mass: 7.5}\n"
-                f"  - {{length: 1.0, mass: {mass!r}, com: {com!r}, inertia: {inertia!r}}}\n"
-                "joints:\n  stiffness: [2100, 4500, 1500]\n  rotor_inertia: [1, 1, 1]\n")
-    return Reference(src, path, ",".join(repr(scale * k) for k in (2100.0, 4500.0, 1500.0)))
-
 def run(args):
     ref, duration = args
     return ref.run(kp, [833.6, 836.8, 387.2], beta, 1.8868, 1.9, SEED_Q0, SEED_QD, duration)
 
 t_in = float(inside["convergence_time"])
 window = max(2 * 1.8868, 2.0)
-jobs = [(corner(2.0, 0.9, "heavy-soft"), t_in + 2 * window + 2), (corner(0.0, 1.1, "light-stiff"), t_in + 2 * window + 2),
-        (corner(8.0, 0.6, "outside"), 45.0)]
+jobs = [(seed_plant(src, work, "heavy-soft", 2.0, 0.9), t_in + 2 * window + 2),
+        (seed_plant(src, work, "light-stiff", 0.0, 1.1), t_in + 2 * window + 2),
+        (seed_plant(src, work, "outside", 8.0, 0.6), 45.0)]
 with concurrent.futures.ThreadPoolExecutor(2) as pool:
     heavy, light, out = pool.map(run, jobs)
 assert heavy["converged"] and light["converged"], (heavy.get("convergence_time"), light.get("convergence_time"))

@@ -25,7 +25,7 @@ test -s "$work/tune/plants.csv"
 import concurrent.futures, json, random, sys
 import numpy as np
 sys.path.insert(0, f"{sys.argv[1]}/tests/cli/lib")
-from scipy_reference import SEED_Q0, SEED_QD, Reference
+from scipy_reference import SEED_Q0, SEED_QD, seed_plant
 src, work = sys.argv[1:3]
 j = json.load(open(f"{work}/tune.json"))
 g = j["gains"]
@@ -67,18 +67,9 @@ plants += [(rng.uniform(0, 3), [rng.uniform(0.85, 1.15) for _ in range(3)]) for 
 
 def run(k):
     mp, s = plants[k]
-    mass = 5.0 + mp
-    com = (5.0 * 0.5 + mp * 1.0) / mass
-    inertia = 5.0 / 12 + 5.0 * (com - 0.5) ** 2 + mp * (1.0 - com) ** 2
-    path = f"{work}/plant{k}.yaml"
-    with open(path, "w") as f:
-        f.write("name: seed-3r-plant\nlinks:\n  - {length: 1.0, mass: 10.0}\n  - {length: 1.0, mass: 7.5}\n"
-                f"  - {{length: 1.0, mass: {mass!r}, com: {com!r}, inertia: {inertia!r}}}\n"
-                "joints:\n  stiffness: [2100, 4500, 1500]\n  rotor_inertia: [1, 1, 1]\n")
-    stiffness = ",".join(repr(x * k0) for x, k0 in zip(s, [2100.0, 4500.0, 1500.0]))
     window = max(2 * g["period"], 2.0)
-    return Reference(src, path, stiffness).run(g["kp"], g["kd"], g["beta"], g["period"], g["ramp"],
-                                               SEED_Q0, SEED_QD, 15.0 + 2 * window + 2)
+    return seed_plant(src, work, f"plant{k}", mp, s).run(g["kp"], g["kd"], g["beta"], g["period"], g["ramp"],
+                                                         SEED_Q0, SEED_QD, 15.0 + 2 * window + 2)
 
 with concurrent.futures.ThreadPoolExecutor(2) as pool:
     results = list(pool.map(run, range(len(plants))))

@@ -38,3 +38,19 @@ class Reference:
         window = max(2 * gains["period"], 2.0)
         return self.run(gains["kp"], gains["kd"], gains["beta"], gains["period"], gains["ramp"], q0, qd,
                         convergence_time + 2 * window + 2)
+
+
+def seed_plant(src, work, name, payload, stiffness_scale, stiffness=(2100.0, 4500.0, 1500.0)):
+    """The reference on one plant of the seed arm written out here from the geometry: `payload` kg
+    at the tip of link 3 merged into it by the parallel-axis rule (link 3: 1 m, 5 kg, centre at
+    0.5 m, I = 5/12), the springs `stiffness` scaled by `stiffness_scale` (one factor, or one per joint)."""
+    mass = 5.0 + payload
+    com = (5.0 * 0.5 + payload * 1.0) / mass
+    inertia = 5.0 / 12 + 5.0 * (com - 0.5) ** 2 + payload * (1.0 - com) ** 2
+    path = f"{work}/{name}.yaml"
+    with open(path, "w") as f:
+        f.write("name: seed-3r-plant\nlinks:\n  - {length: 1.0, mass: 10.0}\n  - {length: 1.0, mass: 7.5}\n"
+                f"  - {{length: 1.0, mass: {mass!r}, com: {com!r}, inertia: {inertia!r}}}\n"
+                "joints:\n  stiffness: [2100, 4500, 1500]\n  rotor_inertia: [1, 1, 1]\n")
+    scales = stiffness_scale if isinstance(stiffness_scale, (list, tuple)) else [stiffness_scale] * 3
+    return Reference(src, path, ",".join(repr(s * k) for s, k in zip(scales, stiffness)))
