@@ -19,6 +19,7 @@
 #include "reports/region_horizon.hpp"
 #include "reports/region_journal.hpp"
 #include "reports/region_output.hpp"
+#include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
 
 namespace ejtune::cli {
@@ -152,9 +153,8 @@ int run(const RegionFlags& f) {
   }
   options.resolution = f.resolution;
   options.coarse = f.coarse;
-  options.threads = static_cast<int>(clampThreads(f.threads > 0 ? static_cast<unsigned>(f.threads)
-                                                                  : std::max(1u, std::thread::hardware_concurrency()),
-                                                   "--threads"));
+  options.threads = static_cast<int>(
+      clampThreads(f.threads > 0 ? static_cast<unsigned>(f.threads) : threadsPerRank(), "--threads"));
   options.simulated = !f.no_simulation;
 
   std::vector<ChosenPoint> points;
@@ -207,32 +207,60 @@ int run(const RegionFlags& f) {
 
   const nlohmann::json settings = settingsJson(base, options, alpha);
   const bool resuming = !f.resume.empty();
-  if (resuming) options.resumed = loadRegionJournal(f.resume, settings);
+  // Under mpirun every rank runs this command; rank 0 alone reads the journal, writes files and
+  // shows progress, the others compute points (tuner/task_executor.hpp).
+  ThreadPool pool(static_cast<unsigned>(options.threads));
+  TaskExecutor executor(pool);
+  const bool root = executor.root();
+  if (resuming) {
+    if (root) options.resumed = loadRegionJournal(f.resume, settings);
+    if (executor.ranks() > 1) {
+      nlohmann::json shared = nlohmann::json::array();
+      for (const auto& s : options.resumed) shared.push_back(s.toJson());
+      const std::vector<std::uint8_t> bytes = nlohmann::json::to_msgpack(shared);
+      const std::string text = executor.shareFromRoot(root ? std::string(bytes.begin(), bytes.end()) : "");
+      if (!root)
+        for (const auto& j : nlohmann::json::from_msgpack(text)) options.resumed.push_back(RegionSample::fromJson(j));
+    }
+  }
 
   // Finished points go to the journal in the output directory (or, with no --out, in a
   // temporary one that is kept only when the run is interrupted).
   std::string out = f.output.out_dir.empty() ? f.resume : f.output.out_dir;
   bool temporary = false;
-  if (out.empty()) {
-    std::string pattern = (std::filesystem::temp_directory_path() / "ejtune-region-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) throw OutputError(pattern, "cannot create a temporary directory");
-    out = pattern;
-    temporary = true;
-  } else {
-    OutputFlags o = f.output;
-    o.out_dir = out;
-    prepareOutDir(o);
+  std::optional<RegionJournal> journal;
+  if (root) {
+    if (out.empty()) {
+      std::string pattern = (std::filesystem::temp_directory_path() / "ejtune-region-XXXXXX").string();
+      if (!mkdtemp(pattern.data())) throw OutputError(pattern, "cannot create a temporary directory");
+      out = pattern;
+      temporary = true;
+    } else {
+      OutputFlags o = f.output;
+      o.out_dir = out;
+      prepareOutDir(o);
+    }
+    if (resuming && out != f.resume && std::filesystem::exists(std::filesystem::path(f.resume) / kRegionJournal)) {
+      // Continuing into another directory: it starts with the resumed points.
+      RegionJournal copy(out, settings, false);
+      for (const auto& s : options.resumed) copy.append(s);
+    }
+    journal.emplace(out, settings, resuming);
+    options.on_sample = [&journal](const RegionSample& s) { journal->append(s); };
   }
-  if (resuming && out != f.resume && std::filesystem::exists(std::filesystem::path(f.resume) / kRegionJournal)) {
-    // Continuing into another directory: it starts with the resumed points.
-    RegionJournal copy(out, settings, false);
-    for (const auto& s : options.resumed) copy.append(s);
-  }
-  RegionJournal journal(out, settings, resuming);
-  options.on_sample = [&journal](const RegionSample& s) { journal.append(s); };
   options.cancel = &installInterruptFlag();
+  executor.cancel = options.cancel;
+  options.executor = &executor;
+  // mpirun ends a run it was told to stop (Ctrl-C) or whose rank died with SIGTERM to every rank:
+  // rank 0 then says where the finished points are (each is journalled as it arrives).
+  static std::string stop_note;
+  if (root && executor.ranks() > 1) {
+    stop_note = "region: stopped (SIGTERM: mpirun was interrupted, or a rank failed); every finished point is kept in " +
+                journal->path() + "\nregion: continue with the same command and --resume " + out + "\n";
+    installTerminationNote(stop_note.c_str());
+  }
 
-  const bool quiet = !f.progress.show(true);
+  const bool quiet = !f.progress.show(true) || !root;
   ProgressBar bar("region", !quiet);
   int simulated_done = 0;
   options.progress = [&](const std::string& stage, const SamplerProgress& p) {
@@ -243,20 +271,32 @@ int run(const RegionFlags& f) {
     bar.update(stage + " round " + std::to_string(p.round), p.round_finished, p.round_size, note);
   };
   if (!quiet)
-    std::cerr << "region: α = " << alpha << " (" << alpha_source << "), " << options.threads << " threads"
+    std::cerr << "region: α = " << alpha << " (" << alpha_source << "), "
+              << (executor.ranks() > 1 ? std::to_string(executor.ranks()) + " ranks × " : std::string())
+              << options.threads << " threads"
               << (resuming ? ", resuming " + std::to_string(options.resumed.size()) + " points" : "") << "\n";
-  RegionResult result = runRegion(base, options);
+  RegionResult result;
+  try {
+    result = runRegion(base, options);
+  } catch (const RankFailure& e) {
+    // Every point that arrived before the failure is in the journal.
+    throw RankFailure(e.rank(), e.task(),
+                      e.detail() + "; every finished point is kept in " + out + "/" + kRegionJournal +
+                          "; rerun the same command with --resume " + out);
+  }
   bar.finish();
-  journal.check();
+  if (!root) return result.interrupted ? 130 : kSuccess;
+  journal->check();
 
   if (result.interrupted) {
     std::cerr << "region: interrupted; " << simulated_done << " new simulations and every finished point are kept in "
-              << journal.path() << "\nregion: continue with the same command and --resume " << out << "\n";
+              << journal->path() << "\nregion: continue with the same command and --resume " << out << "\n";
     return 130;
   }
   nlohmann::json json = result.toJson();
   json["alpha"] = {{"value", alpha}, {"source", alpha_source}};
   json["duration"] = base.simulation.duration;
+  json[kRanksKey] = executor.ranks();
   if (!warnings.empty()) json["warnings"] = warnings;
   if (!temporary) {
     RegionReportContext context;
@@ -269,7 +309,7 @@ int run(const RegionFlags& f) {
     context.warnings = warnings;
     const auto figures = writeRegionReport(out, result, context);
     if (interruptRequested()) {  // during the figures: the points are all kept, the report is not whole
-      std::cerr << "region: interrupted while rendering the figures; every point is kept in " << journal.path()
+      std::cerr << "region: interrupted while rendering the figures; every point is kept in " << journal->path()
                 << "\nregion: write the report again with the same command and --resume " << out << "\n";
       return 130;
     }

@@ -7,6 +7,7 @@
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
+#include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
 #include "tuner/plant_verification.hpp"
 #include "tuner/verification.hpp"
@@ -50,18 +51,23 @@ int run(const VerifyFlags& f) {
   options.run.limits = resolveLimits(f.limits, arm);
   options.run.max_horizon = positiveScalarFlag(f.max_horizon, "--duration", options.run.max_horizon);
   const ElasticJointPlant plant(arm, parseDriveModel(f.model));
-  const std::string out = prepareOutDir(f.output);
+  // Under mpirun every rank runs this command and shares the scenarios (tuner/task_executor.hpp);
+  // rank 0 alone writes files and prints.
+  ThreadPool pool(clampThreads(f.threads > 0 ? f.threads : threadsPerRank(), "--threads"));
+  TaskExecutor executor(pool);
+  const std::string out = executor.root() ? prepareOutDir(f.output) : std::string();
 
-  ThreadPool pool(clampThreads(f.threads, "--threads"));
   endRunOnInterrupt("verify", f.output, "before every scenario was run; nothing was written");
-  const VerificationResult result = verifyGains(plant, set, scenarios, {}, options, pool);
+  const VerificationResult result = verifyGains(plant, set, scenarios, {}, options, executor);
   std::optional<PlantVerification> plants;
   if (f.plants > 0)
     plants = verifyOnPlants(arm, parseDriveModel(f.model), set, scenarios, plantSet(arm, f.plants, f.plant_seed),
-                            options, pool);
+                            options, executor);
   restoreInterrupt();
+  if (!executor.root()) return kSuccess;
   nlohmann::json json = result.toJson();
   if (plants) json["plants"] = plants->toJson();
+  json[kRanksKey] = executor.ranks();
   if (!out.empty()) {
     writeFileAtomically(out + "/verification.json", jsonText(json) + "\n");
     writeScenarioFile(out + "/scenarios.yaml", scenarios);

@@ -10,6 +10,7 @@
 #include "cli/subcommand.hpp"
 #include "model/input_error.hpp"
 #include "model/output_file.hpp"
+#include "tuner/task_executor.hpp"
 
 namespace ejtune::cli {
 std::vector<Subcommand>& subcommands() {
@@ -36,11 +37,14 @@ ErrorReport fromInputError(const ejtune::InputError& e) {
   return r;
 }
 
-}  // namespace
-}  // namespace ejtune::cli
+// Under mpirun every rank runs the command (SPMD); those that do not share their work with a task
+// executor run only on rank 0.
+bool sharesWork(const std::string& subcommand) { return subcommand == "region" || subcommand == "verify"; }
 
-int main(int argc, char** argv) {
-  using namespace ejtune::cli;
+// The command line, parsed and run. `failure` gets an error of this rank's own that the other
+// ranks of an MPI run do not see coming (not bad input, which every rank reads alike).
+int runCommandLine(int argc, char** argv, std::string& failure) {
+  const bool rank0 = ejtune::processRank() == 0;
   const bool json = jsonRequested(argc, argv);
   CLI::App app{"ejtune: iterative gravity learning for elastic-joint robots"};
   app.require_subcommand(1);
@@ -68,8 +72,13 @@ int main(int argc, char** argv) {
   }
   try {
     for (auto& [sub, run] : runs)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) return rank0 || sharesWork(sub->get_name()) ? run() : kSuccess;
     return kBadInput;
+  } catch (const ejtune::RunAborted& e) {  // rank 0 failed and said why
+    return e.code();
+  } catch (const ejtune::RankFailure& e) {  // a task failed on some rank: rank 0 says which
+    if (!rank0) return kInternalError;
+    return reportError(plain(e.what()), kInternalError, json, "");
   } catch (const ejtune::InputError& e) {
     return reportError(fromInputError(e), kBadInput, json, "");
   } catch (const NoSolution& e) {
@@ -77,12 +86,31 @@ int main(int argc, char** argv) {
     return reportError(plain(e.what()), kNoSolution, false, "no solution: ");
   } catch (const ejtune::OutputError& e) {
     // Not the user's input and not a bug: the file system refused (full, missing, limited).
+    failure = e.what();
     ErrorReport r = plain(e.what());
     r.file = e.path();
     return reportError(r, kInternalError, json, "");
   } catch (const std::bad_alloc&) {
+    failure = "out of memory";
     return reportError(plain("out of memory"), kInternalError, json, "internal error: ");
   } catch (const std::exception& e) {
+    failure = e.what();
     return reportError(plain(e.what()), kInternalError, json, "internal error: ");
   }
+}
+
+}  // namespace
+}  // namespace ejtune::cli
+
+int main(int argc, char** argv) {
+  using namespace ejtune::cli;
+  try {
+    ejtune::startMessagePassing(&argc, &argv);  // only under mpirun
+  } catch (const std::exception& e) {
+    return reportError(plain(e.what()), kInternalError, jsonRequested(argc, argv), "");
+  }
+  std::string failure;
+  const int status = runCommandLine(argc, argv, failure);
+  ejtune::endRankRun(status, failure);
+  return status;
 }

@@ -35,7 +35,19 @@ extern "C" void onInterruptExit(int) {
   _exit(130);
 }
 
+const char* termination_note = "";
+
+extern "C" void onTermination(int) {
+  writeAll(2, termination_note);
+  _exit(130);
+}
+
 }  // namespace
+
+void installTerminationNote(const char* message) {
+  termination_note = message;
+  std::signal(SIGTERM, onTermination);
+}
 
 void installInterruptExit(const char* message, const char* json) {
   exit_message = message;

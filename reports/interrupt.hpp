@@ -14,6 +14,11 @@ const std::atomic<bool>& installInterruptFlag();
 /// empty, to stdout) and ends the process with status 130 at once. Both strings must outlive the run.
 void installInterruptExit(const char* message, const char* json);
 
+/// For rank 0 of an MPI run: mpirun answers Ctrl-C, or a rank that died, with SIGTERM to every
+/// rank (and SIGKILL soon after); on SIGTERM write `message` to stderr and end with status 130.
+/// `message` must outlive the run.
+void installTerminationNote(const char* message);
+
 /// True once Ctrl-C was pressed with the handler installed (false if it never was installed).
 bool interruptRequested();
 

@@ -19,6 +19,7 @@
 #include "reports/region_geometry.hpp"
 #include "reports/region_sampler.hpp"
 #include "reports/region_verdicts.hpp"
+#include "tuner/task_executor.hpp"
 
 namespace ejtune {
 
@@ -52,7 +53,13 @@ struct RegionOptions {
   /// Called (serialized) after every finished point with the sampler's state.
   std::function<void(const std::string& stage, const SamplerProgress&)> progress;
   const std::atomic<bool>* cancel = nullptr;
+  /// Where the points run: the ranks of an MPI run and their threads (then on_sample and progress
+  /// are called on rank 0 alone). Empty: `threads` threads of this process.
+  TaskExecutor* executor = nullptr;
 };
+
+/// A sample as bytes and back, losslessly (MessagePack of toJson), to cross between ranks.
+TaskCodec<RegionSample> regionSampleCodec();
 
 /// One verdict's region.
 struct VerdictRegion {

@@ -123,6 +123,14 @@ void buildRegions(RegionResult& r) {
   r.theory_static = intersectionArea(theory, statics) * cell;
 }
 
+TaskCodec<RegionSample> regionSampleCodec() {
+  return {[](const RegionSample& s) {
+            const std::vector<std::uint8_t> bytes = nlohmann::json::to_msgpack(s.toJson());
+            return std::string(bytes.begin(), bytes.end());
+          },
+          [](const std::string& bytes) { return RegionSample::fromJson(nlohmann::json::from_msgpack(bytes)); }};
+}
+
 RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   RegionResult result;
@@ -167,11 +175,42 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
     if (want_static && !s.static_map) s.static_map = options.static_map(setting);
     return s;
   };
-  auto store = [&](const RegionSample& s) {  // under the lock
-    cache[s.index] = s;
-    if (options.on_sample) options.on_sample(s);
-  };
   std::set<LatticeIndex> asked;
+
+  // Each round's points as executor tasks: a task computes its sample; rank 0 journals each as it
+  // arrives; every rank then has the round's samples, in order, for its cache.
+  std::optional<ThreadPool> own_pool;
+  std::optional<TaskExecutor> own_executor;
+  TaskExecutor* executor = options.executor;
+  if (executor == nullptr) {
+    own_pool.emplace(static_cast<unsigned>(std::max(1, options.threads)));
+    own_executor.emplace(*own_pool, nullptr);
+    own_executor->cancel = options.cancel;
+    executor = &*own_executor;
+  }
+  const TaskCodec<RegionSample> codec = regionSampleCodec();
+  auto roundOf = [&](const std::function<std::optional<RegionSample>(LatticeIndex)>& compute,
+                     const std::function<Margins(const RegionSample&)>& margins_of) -> RoundEvaluator {
+    return [&, compute, margins_of](const std::vector<LatticeIndex>& points,
+                                    const std::function<void(std::size_t, const Margins&)>& finished,
+                                    bool& interrupted) {
+      const std::vector<std::optional<RegionSample>> samples = executor->run<RegionSample>(
+          points.size(), [&](std::size_t k) { return compute(points[k]); }, codec,
+          [&](std::size_t k, const RegionSample& s) {
+            if (options.on_sample) options.on_sample(s);
+            finished(k, margins_of(s));
+          },
+          &interrupted);
+      std::vector<std::optional<Margins>> out(points.size());
+      std::lock_guard<std::mutex> guard(lock);
+      for (std::size_t k = 0; k < points.size(); ++k)
+        if (samples[k]) {
+          cache[samples[k]->index] = *samples[k];
+          out[k] = margins_of(*samples[k]);
+        }
+      return out;
+    };
+  };
 
   SamplerOptions sampler;
   sampler.resolution = R;
@@ -185,13 +224,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
     for (const auto& [p, s] : cache)
       if (hasCheap(s)) known[p] = cheapMargins(s);
     const SamplerResult a = sampleAdaptively(
-        sampler,
-        [&](LatticeIndex p) -> std::optional<Margins> {
-          const RegionSample s = withCheap(p);
-          std::lock_guard<std::mutex> guard(lock);
-          store(s);
-          return cheapMargins(s);
-        },
+        sampler, roundOf([&](LatticeIndex p) -> std::optional<RegionSample> { return withCheap(p); }, cheapMargins),
         known, [&](const SamplerProgress& pr) { if (options.progress) options.progress("conditions", pr); });
     for (const auto& [p, m] : a.samples) asked.insert(p);
     result.rounds_cheap = a.rounds;
@@ -205,15 +238,15 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
       if (s.simulated) known[p] = {s.simulated->margin};
     const SamplerResult b = sampleAdaptively(
         sampler,
-        [&](LatticeIndex p) -> std::optional<Margins> {
-          RegionSample s = withCheap(p);
-          auto v = simulatedVerdict(base, settingAt(p), options.cancel);
-          if (!v) return std::nullopt;
-          s.simulated = *v;
-          std::lock_guard<std::mutex> guard(lock);
-          store(s);
-          return Margins{v->margin};
-        },
+        roundOf(
+            [&](LatticeIndex p) -> std::optional<RegionSample> {
+              RegionSample s = withCheap(p);
+              auto v = simulatedVerdict(base, settingAt(p), options.cancel);
+              if (!v) return std::nullopt;
+              s.simulated = *v;
+              return s;
+            },
+            [](const RegionSample& s) { return Margins{s.simulated->margin}; }),
         known, [&](const SamplerProgress& pr) { if (options.progress) options.progress("simulations", pr); });
     for (const auto& [p, m] : b.samples) asked.insert(p);
     result.rounds_simulated = b.rounds;

@@ -4,11 +4,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <array>
-#include <mutex>
 #include <set>
-#include <thread>
 
 #include "reports/region_geometry.hpp"
+#include "tuner/task_executor.hpp"
 
 namespace ejtune {
 namespace {
@@ -110,14 +109,29 @@ int unresolvedEdges(const std::map<LatticeIndex, Margins>& samples) {
 SamplerResult sampleAdaptively(const SamplerOptions& options, const PointEvaluator& evaluate,
                                const std::map<LatticeIndex, Margins>& known,
                                const std::function<void(const SamplerProgress&)>& progress) {
+  ThreadPool pool(static_cast<unsigned>(std::max(1, options.threads)));
+  TaskExecutor executor(pool, nullptr);
+  executor.cancel = options.cancel;
+  const TaskCodec<Margins> local;  // one process: nothing crosses
+  return sampleAdaptively(
+      options,
+      [&](const std::vector<LatticeIndex>& points, const std::function<void(std::size_t, const Margins&)>& finished,
+          bool& interrupted) {
+        return executor.run<Margins>(
+            points.size(), [&](std::size_t k) { return evaluate(points[k]); }, local, finished, &interrupted);
+      },
+      known, progress);
+}
+
+SamplerResult sampleAdaptively(const SamplerOptions& options, const RoundEvaluator& evaluate_round,
+                               const std::map<LatticeIndex, Margins>& known,
+                               const std::function<void(const SamplerProgress&)>& progress) {
   SamplerResult result;
-  std::mutex lock;
   SamplerProgress state;
-  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
 
   std::vector<LatticeIndex> round = coarseLattice(options.resolution, options.coarse);
   while (!round.empty()) {
-    // Known points cost nothing; the rest run on the pool.
+    // Known points cost nothing; the rest are evaluated.
     std::vector<LatticeIndex> todo;
     for (const LatticeIndex& p : round) {
       auto hit = known.find(p);
@@ -130,28 +144,20 @@ SamplerResult sampleAdaptively(const SamplerOptions& options, const PointEvaluat
     }
     state.round_size = static_cast<int>(todo.size());
     state.round_finished = 0;
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-      for (size_t k = next++; k < todo.size(); k = next++) {
-        if (cancelled()) return;
-        std::optional<Margins> m = evaluate(todo[k]);
-        if (!m) return;  // cancelled mid-point: nothing to keep
-        std::lock_guard<std::mutex> guard(lock);
-        result.samples[todo[k]] = std::move(*m);
+    bool interrupted = false;
+    const std::vector<std::optional<Margins>> margins = evaluate_round(
+        todo,
+        [&](std::size_t, const Margins&) {
+          ++state.finished, ++state.round_finished;
+          if (progress) progress(state);
+        },
+        interrupted);
+    for (std::size_t k = 0; k < todo.size(); ++k)
+      if (margins[k]) {
+        result.samples[todo[k]] = *margins[k];
         ++result.evaluated;
-        ++state.finished, ++state.round_finished;
-        if (progress) progress(state);
       }
-    };
-    const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size())));
-    std::vector<std::thread> pool;
-    try {
-      for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    } catch (const std::exception&) {  // a thread that cannot be created: fewer workers, not an abort
-    }
-    worker();
-    for (auto& t : pool) t.join();
-    if (cancelled()) {
+    if (interrupted) {
       result.interrupted = true;
       break;
     }

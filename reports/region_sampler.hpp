@@ -53,6 +53,14 @@ struct SamplerResult {
 /// Evaluates a point: thread-safe; returns nullopt when it was cancelled (nothing to keep).
 using PointEvaluator = std::function<std::optional<Margins>(LatticeIndex)>;
 
+/// Evaluates a whole round: the margins of each point in order (nullopt: not evaluated), calling
+/// `finished(k, margins)` (serialized) as point k finishes, and setting `interrupted` when the
+/// round was cut short (then no further round runs). E.g. on the ranks of an MPI run
+/// (tuner/task_executor.hpp), where each rank must see every round alike.
+using RoundEvaluator = std::function<std::vector<std::optional<Margins>>(
+    const std::vector<LatticeIndex>& points, const std::function<void(std::size_t, const Margins&)>& finished,
+    bool& interrupted)>;
+
 /// The C × C coarse sub-lattice of an R × R grid (corners included, as evenly spread as the
 /// lattice allows).
 std::vector<LatticeIndex> coarseLattice(int resolution, int coarse);
@@ -70,7 +78,13 @@ int unresolvedEdges(const std::map<LatticeIndex, Margins>& samples);
 
 /// Runs the adaptive sampling. `known` points (from an interrupted run) are reused, not
 /// re-evaluated; progress is called after each finished point (from a worker thread, serialized).
+/// The points run on options.threads threads (a TaskExecutor of this process).
 SamplerResult sampleAdaptively(const SamplerOptions& options, const PointEvaluator& evaluate,
+                               const std::map<LatticeIndex, Margins>& known = {},
+                               const std::function<void(const SamplerProgress&)>& progress = {});
+
+/// The same with the rounds run by `evaluate_round` (options.threads and cancel are its business).
+SamplerResult sampleAdaptively(const SamplerOptions& options, const RoundEvaluator& evaluate_round,
                                const std::map<LatticeIndex, Margins>& known = {},
                                const std::function<void(const SamplerProgress&)>& progress = {});
 

@@ -12,6 +12,7 @@ packages=(
   liburdfdom-dev liburdfdom-headers-dev libtinyxml-dev   # TinyXML: the reader urdfdom uses; ejtune asks it for lines
   libmujoco-dev   # MuJoCo: the independent reference simulator for URDF arms (bench/reference/)
   gnuplot-nox chromium
+  libopenmpi-dev openmpi-bin   # MPI: `mpirun -n N ejtune region|verify` (tests/cli/mpi_*.sh)
   python3 python3-numpy python3-scipy python3-yaml hyperfine
 )
 

@@ -1,5 +1,9 @@
 #include "tuner/plant_verification.hpp"
 
+#include <chrono>
+#include <cstring>
+#include <iostream>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -21,13 +25,66 @@ PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet
                                  const std::vector<Scenario>& scenarios, const std::vector<NamedPlant>& plants,
                                  const VerificationOptions& options, ThreadPool& pool,
                                  const std::vector<Scenario>& held_out) {
+  TaskExecutor local(pool, nullptr);
+  return verifyOnPlants(arm, model, set, scenarios, plants, options, local, held_out);
+}
+
+PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet& set,
+                                 const std::vector<Scenario>& scenarios, const std::vector<NamedPlant>& plants,
+                                 const VerificationOptions& options, TaskExecutor& executor,
+                                 const std::vector<Scenario>& held_out) {
+  // One batch, task k = plant k / S, scenario k % S (the tuning ones, then the held-out): the
+  // work spreads over every rank even when each plant has fewer scenarios than there are cores.
+  std::vector<std::pair<Scenario, bool>> each;  // a plant's scenarios, with held_out
+  for (const auto& s : scenarios) each.emplace_back(s, false);
+  for (const auto& s : held_out) each.emplace_back(s, true);
+  std::vector<std::unique_ptr<const ElasticJointPlant>> concrete;
+  for (const NamedPlant& p : plants)
+    concrete.push_back(std::make_unique<const ElasticJointPlant>(plantFor(arm, p.parameters), model));
+  const std::size_t S = each.size();
+  struct Timed {
+    ScenarioOutcome outcome;
+    double seconds = 0.0;
+  };
+  const TaskCodec<ScenarioOutcome> outcome_codec = scenarioOutcomeCodec();
+  const TaskCodec<Timed> codec{[&](const Timed& t) {
+                                 std::string bytes(sizeof t.seconds, '\0');
+                                 std::memcpy(bytes.data(), &t.seconds, sizeof t.seconds);
+                                 return bytes + outcome_codec.encode(t.outcome);
+                               },
+                               [&](const std::string& bytes) {
+                                 Timed t;
+                                 std::memcpy(&t.seconds, bytes.data(), sizeof t.seconds);
+                                 t.outcome = outcome_codec.decode(bytes.substr(sizeof t.seconds));
+                                 return t;
+                               }};
+  const auto runs = executor.run<Timed>(
+      plants.size() * S,
+      [&](std::size_t k) -> std::optional<Timed> {
+        const auto start = std::chrono::steady_clock::now();
+        Timed t{runScenario(*concrete[k / S], set, each[k % S].first, options.run)};
+        t.outcome.held_out = each[k % S].second;
+        t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return t;
+      },
+      codec,
+      [&](std::size_t k, const Timed& t) {
+        if (options.progress) std::cerr << "verify: " << plants[k / S].name << ": " << t.outcome.briefReport() << "\n";
+      });
+
   PlantVerification result;
   double worst = 0.0;
   bool all = true;
-  for (const NamedPlant& p : plants) {
-    const Arm concrete = plantFor(arm, p.parameters);
-    const ElasticJointPlant plant(concrete, model);
-    PlantOutcome outcome{p, verifyGains(plant, set, scenarios, held_out, options, pool)};
+  for (std::size_t i = 0; i < plants.size(); ++i) {
+    const NamedPlant& p = plants[i];
+    PlantOutcome outcome{p, {}};
+    outcome.verification.limits = options.run.limits;
+    outcome.verification.tolerance = options.run.tolerance;
+    for (std::size_t s = 0; s < S; ++s) {
+      const auto& run = runs[i * S + s];
+      outcome.verification.outcomes.push_back(run ? run->outcome : ScenarioOutcome{});
+      if (run) outcome.verification.seconds += run->seconds;
+    }
     const VerificationSummary s = outcome.verification.all();
     if (s.allConverged()) {
       ++result.converged_plants;

@@ -49,4 +49,11 @@ PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet
                                  const VerificationOptions& options, ThreadPool& pool,
                                  const std::vector<Scenario>& held_out = {});
 
+/// The same as one batch of plants × scenarios on an executor's ranks and threads (collective
+/// under mpirun). A plant's `seconds` is then its runs' summed wall time.
+PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet& set,
+                                 const std::vector<Scenario>& scenarios, const std::vector<NamedPlant>& plants,
+                                 const VerificationOptions& options, TaskExecutor& executor,
+                                 const std::vector<Scenario>& held_out = {});
+
 }  // namespace ejtune

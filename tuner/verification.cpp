@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <iostream>
-#include <mutex>
 #include <sstream>
 
 #include "analysis/simulation_result.hpp"
@@ -94,6 +93,13 @@ std::string VerificationResult::fullReport() const {
 VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& set,
                                const std::vector<Scenario>& tuning, const std::vector<Scenario>& held_out,
                                const VerificationOptions& options, ThreadPool& pool) {
+  TaskExecutor local(pool, nullptr);
+  return verifyGains(plant, set, tuning, held_out, options, local);
+}
+
+VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& set,
+                               const std::vector<Scenario>& tuning, const std::vector<Scenario>& held_out,
+                               const VerificationOptions& options, TaskExecutor& executor) {
   const auto start = std::chrono::steady_clock::now();
   VerificationResult result;
   result.limits = options.run.limits;
@@ -101,19 +107,92 @@ VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& se
   std::vector<std::pair<Scenario, bool>> all;
   for (const auto& s : tuning) all.emplace_back(s, false);
   for (const auto& s : held_out) all.emplace_back(s, true);
-  result.outcomes.resize(all.size());
-  std::mutex progress_mutex;
-  pool.parallelFor(all.size(), [&](std::size_t k) {
-    ScenarioOutcome o = runScenario(plant, set, all[k].first, options.run);
-    o.held_out = all[k].second;
-    if (options.progress) {
-      std::lock_guard lock(progress_mutex);
-      std::cerr << "verify: " << o.briefReport() << "\n";
-    }
-    result.outcomes[k] = std::move(o);
-  });
+  std::vector<std::optional<ScenarioOutcome>> outcomes = executor.run<ScenarioOutcome>(
+      all.size(),
+      [&](std::size_t k) -> std::optional<ScenarioOutcome> {
+        ScenarioOutcome o = runScenario(plant, set, all[k].first, options.run);
+        o.held_out = all[k].second;
+        return o;
+      },
+      scenarioOutcomeCodec(),
+      [&](std::size_t, const ScenarioOutcome& o) {
+        if (options.progress) std::cerr << "verify: " << o.briefReport() << "\n";
+      });
+  for (auto& o : outcomes) result.outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+namespace {
+
+nlohmann::json vectorWire(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+Eigen::VectorXd vectorFromWire(const nlohmann::json& j) {
+  const auto v = j.get<std::vector<double>>();
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+nlohmann::json optionalWire(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+std::optional<double> optionalFromWire(const nlohmann::json& j) {
+  return j.is_null() ? std::nullopt : std::optional<double>(j.get<double>());
+}
+
+}  // namespace
+
+// Every field, so that a result that crossed between ranks equals the one that did not (the
+// user-facing toJson() leaves some out). A field added to ScenarioOutcome must be added here.
+TaskCodec<ScenarioOutcome> scenarioOutcomeCodec() {
+  auto encode = [](const ScenarioOutcome& o) {
+    const nlohmann::json j = {
+        {"q0", vectorWire(o.scenario.q0)}, {"qd", vectorWire(o.scenario.qd)}, {"origin", o.scenario.origin},
+        {"held_out", o.held_out}, {"converged", o.converged}, {"diverged", o.diverged},
+        {"convergence_time", optionalWire(o.convergence_time)}, {"divergence_time", optionalWire(o.divergence_time)},
+        {"divergence_reason", o.divergence_reason}, {"stop_reason", o.stop_reason}, {"cut_off", o.cut_off},
+        {"iterations", o.iterations}, {"updates", o.updates}, {"peak_torque", vectorWire(o.peak_torque)},
+        {"peak_demanded_torque", vectorWire(o.peak_demanded_torque)},
+        {"peak_deflection", vectorWire(o.peak_deflection)}, {"peak_speed", vectorWire(o.peak_speed)},
+        {"peak_spring_torque", vectorWire(o.peak_spring_torque)}, {"saturated_time", vectorWire(o.saturated_time)},
+        {"within_torque_limit", o.within_torque_limit}, {"within_speed_limit", o.within_speed_limit},
+        {"within_spring_torque_limit", o.within_spring_torque_limit}, {"limit_excess", o.limit_excess},
+        {"limit_exceeded", o.limit_exceeded}, {"min_time", optionalWire(o.min_time)},
+        {"final_error", o.final_error}, {"last_update_error", o.last_update_error}, {"horizon", o.horizon},
+        {"steps", o.steps}};
+    const std::vector<std::uint8_t> bytes = nlohmann::json::to_msgpack(j);
+    return std::string(bytes.begin(), bytes.end());
+  };
+  auto decode = [](const std::string& bytes) {
+    const nlohmann::json j = nlohmann::json::from_msgpack(bytes);
+    ScenarioOutcome o;
+    o.scenario.q0 = vectorFromWire(j.at("q0"));
+    o.scenario.qd = vectorFromWire(j.at("qd"));
+    o.scenario.origin = j.at("origin").get<std::string>();
+    o.held_out = j.at("held_out").get<bool>();
+    o.converged = j.at("converged").get<bool>();
+    o.diverged = j.at("diverged").get<bool>();
+    o.convergence_time = optionalFromWire(j.at("convergence_time"));
+    o.divergence_time = optionalFromWire(j.at("divergence_time"));
+    o.divergence_reason = j.at("divergence_reason").get<std::string>();
+    o.stop_reason = j.at("stop_reason").get<std::string>();
+    o.cut_off = j.at("cut_off").get<bool>();
+    o.iterations = j.at("iterations").get<int>();
+    o.updates = j.at("updates").get<int>();
+    o.peak_torque = vectorFromWire(j.at("peak_torque"));
+    o.peak_demanded_torque = vectorFromWire(j.at("peak_demanded_torque"));
+    o.peak_deflection = vectorFromWire(j.at("peak_deflection"));
+    o.peak_speed = vectorFromWire(j.at("peak_speed"));
+    o.peak_spring_torque = vectorFromWire(j.at("peak_spring_torque"));
+    o.saturated_time = vectorFromWire(j.at("saturated_time"));
+    o.within_torque_limit = j.at("within_torque_limit").get<bool>();
+    o.within_speed_limit = j.at("within_speed_limit").get<bool>();
+    o.within_spring_torque_limit = j.at("within_spring_torque_limit").get<bool>();
+    o.limit_excess = j.at("limit_excess").get<double>();
+    o.limit_exceeded = j.at("limit_exceeded").get<std::string>();
+    o.min_time = optionalFromWire(j.at("min_time"));
+    o.final_error = j.at("final_error").get<double>();
+    o.last_update_error = j.at("last_update_error").get<double>();
+    o.horizon = j.at("horizon").get<double>();
+    o.steps = j.at("steps").get<long>();
+    return o;
+  };
+  return {encode, decode};
 }
 
 }  // namespace ejtune

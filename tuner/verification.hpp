@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tuner/scenario_run.hpp"
+#include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
 
 namespace ejtune {
@@ -55,5 +56,14 @@ struct VerificationResult {
 VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& set,
                                const std::vector<Scenario>& tuning, const std::vector<Scenario>& held_out,
                                const VerificationOptions& options, ThreadPool& pool);
+
+/// The same on an executor's ranks and threads, one task per scenario (collective under mpirun;
+/// progress on rank 0).
+VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& set,
+                               const std::vector<Scenario>& tuning, const std::vector<Scenario>& held_out,
+                               const VerificationOptions& options, TaskExecutor& executor);
+
+/// A scenario's outcome as bytes and back, every field (MessagePack), to cross between ranks.
+TaskCodec<ScenarioOutcome> scenarioOutcomeCodec();
 
 }  // namespace ejtune
