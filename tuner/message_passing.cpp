@@ -34,6 +34,14 @@ bool launchedAsRank() {
 #endif
 }
 
+bool launchedAsRankSupported() {
+#ifdef EJTUNE_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
 void startMessagePassing(int* argc, char*** argv) {
   if (current != nullptr || !launchedAsRank()) return;
   static const PluginSpec spec{"libejtune_mpi.so", "EJTUNE_MPI_PLUGIN", EJTUNE_MPI_PLUGIN_BUILD_PATH,

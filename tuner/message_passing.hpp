@@ -40,6 +40,9 @@ using MessagePassingEntry = MessagePassing* (*)(int* argc, char*** argv, std::st
 /// PMIX_RANK in the environment) and ejtune was built with MPI.
 bool launchedAsRank();
 
+/// True when ejtune was built with MPI (EJTUNE_MPI).
+bool launchedAsRankSupported();
+
 /// Loads the plug-in and initialises MPI when launchedAsRank(), else does nothing. On every rank
 /// but 0 it sends stdout and stderr to /dev/null (rank 0 alone prints; rankNote() still reaches
 /// the terminal). Throws std::runtime_error when the plug-in or MPI cannot start. Call once, from
