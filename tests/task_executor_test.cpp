@@ -177,6 +177,21 @@ TEST(TaskExecutorRanks, Child) {
       9, [](std::size_t k) -> std::optional<long> { return squareOf(k); }, kLongCodec);
   for (std::size_t k = 0; k < 9; ++k) EXPECT_EQ(again[k].value_or(-1), squareOf(k));
   EXPECT_EQ(executor.shareFromRoot(executor.root() ? "from rank 0" : "not this"), "from rank 0");
+
+  // Rank 0 drives: batches of inputs only rank 0 knows, served by the others until it ends them.
+  const std::function<std::optional<long>(const long&)> negate = [](const long& v) { return std::optional<long>(-v); };
+  if (executor.root()) {
+    for (long batch = 1; batch <= 3; ++batch) {
+      std::vector<long> inputs;
+      for (long k = 0; k < 10 * batch; ++k) inputs.push_back(k * batch);
+      const auto out = executor.runInputs<long, long>(inputs, negate, kLongCodec, kLongCodec);
+      ASSERT_EQ(out.size(), inputs.size());
+      for (std::size_t k = 0; k < inputs.size(); ++k) EXPECT_EQ(out[k].value_or(1), -inputs[k]);
+    }
+    executor.endServing();
+  } else {
+    executor.serve<long, long>(negate, kLongCodec, kLongCodec);
+  }
   finishMessagePassing();
 }
 

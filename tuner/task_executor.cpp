@@ -387,6 +387,26 @@ TaskExecutor::Batch TaskExecutor::runOther(std::size_t count, const BytesTask& t
   return batch;
 }
 
+std::string TaskExecutor::packInputs(const std::vector<std::string>& inputs) {
+  Writer w;
+  w.byte('b');  // never empty: an empty message is endServing()
+  w.u64(inputs.size());
+  for (const auto& in : inputs) w.text(in);
+  return w.take();
+}
+
+std::vector<std::string> TaskExecutor::unpackInputs(const std::string& message) {
+  Reader r(message);
+  r.byte();
+  std::vector<std::string> inputs(r.u64());
+  for (auto& in : inputs) in = r.text();
+  return inputs;
+}
+
+void TaskExecutor::endServing() {
+  if (ranks() > 1 && root()) shareFromRoot(std::string());
+}
+
 std::string TaskExecutor::shareFromRoot(const std::string& text) {
   if (ranks() == 1) return text;
   MessagePassing& mp = *ranks_;

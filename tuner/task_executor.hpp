@@ -92,7 +92,27 @@ class TaskExecutor {
   /// Rank 0's `text` on every rank (collective): e.g. what rank 0 alone could read.
   std::string shareFromRoot(const std::string& text);
 
+  /// For work that rank 0 alone decides (an optimizer's candidates, gains rank 0 tuned under a
+  /// wall-clock budget): on rank 0, runs task(inputs[k]) for every input, the inputs crossing to
+  /// the other ranks, which must be waiting in serve() with an equivalent task. Returns the results
+  /// in input order (on rank 0; serve() discards them elsewhere). Alone it just runs them.
+  template <class Input, class Result>
+  std::vector<std::optional<Result>> runInputs(const std::vector<Input>& inputs,
+                                               const std::function<std::optional<Result>(const Input&)>& task,
+                                               const TaskCodec<Input>& input_codec, const TaskCodec<Result>& codec,
+                                               const std::function<void(std::size_t, const Result&)>& on_result = {},
+                                               bool* interrupted = nullptr);
+  /// The other ranks' side of runInputs: runs every batch rank 0 sends until rank 0 calls
+  /// endServing(). Returns at once on rank 0 and alone.
+  template <class Input, class Result>
+  void serve(const std::function<std::optional<Result>(const Input&)>& task, const TaskCodec<Input>& input_codec,
+             const TaskCodec<Result>& codec);
+  /// Rank 0: lets serve() return on every other rank.
+  void endServing();
+
  private:
+  static std::string packInputs(const std::vector<std::string>& inputs);
+  static std::vector<std::string> unpackInputs(const std::string& message);
   using Payload = std::optional<std::string>;
   using BytesTask = std::function<Payload(std::size_t)>;
   using BytesSink = std::function<void(std::size_t, const std::string&)>;
@@ -176,6 +196,33 @@ std::vector<std::optional<Result>> TaskExecutor::run(std::size_t count,
     if (batch.payloads[k]) results[k] = codec.decode(*batch.payloads[k]);
   if (interrupted) *interrupted = batch.interrupted;
   return results;
+}
+
+template <class Input, class Result>
+std::vector<std::optional<Result>> TaskExecutor::runInputs(
+    const std::vector<Input>& inputs, const std::function<std::optional<Result>(const Input&)>& task,
+    const TaskCodec<Input>& input_codec, const TaskCodec<Result>& codec,
+    const std::function<void(std::size_t, const Result&)>& on_result, bool* interrupted) {
+  if (ranks() > 1) {
+    std::vector<std::string> encoded;
+    for (const Input& in : inputs) encoded.push_back(input_codec.encode(in));
+    shareFromRoot(packInputs(encoded));
+  }
+  return run<Result>(
+      inputs.size(), [&](std::size_t k) { return task(inputs[k]); }, codec, on_result, interrupted);
+}
+
+template <class Input, class Result>
+void TaskExecutor::serve(const std::function<std::optional<Result>(const Input&)>& task,
+                         const TaskCodec<Input>& input_codec, const TaskCodec<Result>& codec) {
+  if (ranks() == 1 || root()) return;
+  for (;;) {
+    const std::string message = shareFromRoot(std::string());
+    if (message.empty()) return;  // endServing()
+    std::vector<Input> inputs;
+    for (const std::string& bytes : unpackInputs(message)) inputs.push_back(input_codec.decode(bytes));
+    run<Result>(inputs.size(), [&](std::size_t k) { return task(inputs[k]); }, codec);
+  }
 }
 
 }  // namespace ejtune
