@@ -4,6 +4,8 @@
 // step: the iteration counts are fixed, since each iteration is a collective batch.
 //   task_overhead/T:  1000 empty tasks a batch; time per task = the executor's overhead
 //                     (dealing, gathering, and with ranks the messages and the batch broadcast).
+//   sleep_batch/T:    200 tasks of a 1-ms sleep a batch: (time − ideal) / 200 is the latency a task
+//                     adds, measurable on a machine shared with other work (they need no CPU).
 //   seed_batch/T:     48 simulations of the seed "high" 12-s run (SPEC §7) a batch, wall time;
 //                     the speed-up from T = 1 (or 1 rank) is the scaling.
 #include <benchmark/benchmark.h>
@@ -11,6 +13,7 @@
 #include <chrono>
 #include <cstring>
 #include <string>
+#include <thread>
 
 #include "analysis/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
@@ -50,30 +53,27 @@ void BM_TaskOverhead(benchmark::State& state) {
 BENCHMARK(BM_TaskOverhead)->Name("task_overhead")->Arg(1)->Arg(2)->Iterations(50)->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-// 400 tasks of 250 µs of spinning a batch: the ideal is 400 × 250 µs / (ranks × threads), so
-// (time − ideal) / 400 is the overhead a task costs when every rank takes part.
-void BM_SpinBatch(benchmark::State& state) {
+// 200 tasks that each sleep 1 ms a batch: they need no CPU, so even on a machine shared with other
+// work the batch could take 200 ms / (ranks × threads); what it takes beyond that, per task, is
+// the latency of dealing and gathering (with ranks: the messages, and rank 0's polling).
+void BM_SleepBatch(benchmark::State& state) {
   ThreadPool pool(static_cast<unsigned>(state.range(0)));
   TaskExecutor executor(pool);
-  constexpr std::size_t kTasks = 400;
-  constexpr auto kSpin = std::chrono::microseconds(250);
+  constexpr std::size_t kTasks = 200;
   for (auto _ : state) {
     const auto r = executor.run<double>(
         kTasks,
         [&](std::size_t k) -> std::optional<double> {
-          const auto until = std::chrono::steady_clock::now() + kSpin;
-          while (std::chrono::steady_clock::now() < until) {
-          }
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
           return static_cast<double>(k);
         },
         kDoubleCodec);
     benchmark::DoNotOptimize(r.data());
   }
   label(state, kTasks);
-  const double ideal = kTasks * 250e-6 / (processRanks() * state.range(0));
-  state.counters["ideal_ms"] = ideal * 1e3;
+  state.counters["ideal_ms"] = kTasks * 1.0 / (processRanks() * state.range(0));
 }
-BENCHMARK(BM_SpinBatch)->Name("spin_batch")->Arg(1)->Arg(2)->Iterations(10)->UseRealTime()
+BENCHMARK(BM_SleepBatch)->Name("sleep_batch")->Arg(1)->Arg(2)->Arg(4)->Iterations(10)->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 void BM_SeedBatch(benchmark::State& state) {
