@@ -41,8 +41,10 @@ ErrorReport fromInputError(const ejtune::InputError& e) {
 // executor run only on rank 0.
 bool sharesWork(const std::string& subcommand) { return subcommand == "region" || subcommand == "verify"; }
 
-// The command line, parsed and run. `failure` gets an error of this rank's own that the other
-// ranks of an MPI run do not see coming (not bad input, which every rank reads alike).
+// The command line, parsed and run. `failure` gets an error the other ranks of an MPI run may not
+// share: on rank 0 any error (the others may be waiting for its next batch, e.g. after a journal
+// only rank 0 reads was refused), elsewhere one of the rank's own (not bad input or no solution,
+// which every rank meets alike, and rank 0 reports).
 int runCommandLine(int argc, char** argv, std::string& failure) {
   const bool rank0 = ejtune::processRank() == 0;
   const bool json = jsonRequested(argc, argv);
@@ -80,8 +82,10 @@ int runCommandLine(int argc, char** argv, std::string& failure) {
     if (!rank0) return kInternalError;
     return reportError(plain(e.what()), kInternalError, json, "");
   } catch (const ejtune::InputError& e) {
+    if (rank0) failure = e.what();
     return reportError(fromInputError(e), kBadInput, json, "");
   } catch (const NoSolution& e) {
+    if (rank0) failure = e.what();
     // The subcommand has printed its result (JSON too): it says why there is no solution.
     return reportError(plain(e.what()), kNoSolution, false, "no solution: ");
   } catch (const ejtune::OutputError& e) {

@@ -18,6 +18,9 @@
 #include <string>
 #include <thread>
 
+#include "model/arm_file.hpp"
+#include "tuner/run_request.hpp"
+#include "tuner/verification.hpp"
 #include "tuner/task_executor.hpp"
 
 namespace ejtune {
@@ -106,6 +109,44 @@ TEST(TaskExecutor, CancelStopsTheDealingAndSaysInterrupted) {
   EXPECT_LT(finished, 1000);
 }
 
+// Scenario runs that rank 0 decides: the seed arm's medium gains on random scenarios.
+struct SeedRuns {
+  Arm arm = loadArmFile(EJTUNE_SOURCE_DIR "/arms/seed-3r.yaml").withStiffness(Eigen::Vector3d(2100, 4500, 1500));
+  ElasticJointPlant plant{arm, DriveModel::reduced};
+  std::vector<RunRequest> requests() const {
+    std::vector<RunRequest> out;
+    for (const Scenario& s : randomScenarios(arm, 5, 3)) {
+      RunRequest r;
+      r.set.gains = {Eigen::Vector3d::Constant(200), Eigen::Vector3d::Constant(150), 0.3};
+      r.set.gamma = 5.0;
+      r.set.trigger.period = 2.5;
+      r.set.ramp = 0.4;
+      r.scenario = s;
+      r.settings.max_horizon = 30.0;
+      r.settings.limits.torque = Eigen::Vector3d(3000, 2000, 1000);
+      r.settings.integrator = Integrator::dop853;
+      r.settings.absolute_tolerance = r.settings.relative_tolerance = 1e-8;
+      r.held_out = out.size() % 2 == 1;
+      out.push_back(r);
+    }
+    return out;
+  }
+};
+
+TEST(RunRequest, CrossesWholeAndRunsAsTheOriginal) {
+  const SeedRuns seed;
+  const TaskCodec<RunRequest> codec = runRequestCodec();
+  const TaskCodec<ScenarioOutcome> outcomes = scenarioOutcomeCodec();
+  for (const RunRequest& r : seed.requests()) {
+    const RunRequest back = codec.decode(codec.encode(r));
+    EXPECT_EQ(codec.encode(back), codec.encode(r));
+    const ScenarioOutcome a = runScenario(seed.plant, r.set, r.scenario, r.settings);
+    const ScenarioOutcome b = runScenario(seed.plant, back.set, back.scenario, back.settings);
+    EXPECT_EQ(a.toJson(), b.toJson());
+    EXPECT_EQ(outcomes.decode(outcomes.encode(a)).toJson(), a.toJson());  // the outcome crosses whole too
+  }
+}
+
 // ---- under mpirun ----
 
 bool isChild() { return std::getenv("EJTUNE_EXECUTOR_TEST_CHILD") != nullptr; }
@@ -191,6 +232,24 @@ TEST(TaskExecutorRanks, Child) {
     executor.endServing();
   } else {
     executor.serve<long, long>(negate, kLongCodec, kLongCodec);
+  }
+
+  // Scenario runs rank 0 decides, served by the others: the outcomes of running them here.
+  const SeedRuns seed;
+  const std::vector<const ElasticJointPlant*> plants{&seed.plant};
+  if (executor.root()) {
+    const std::vector<RunRequest> requests = seed.requests();
+    const auto outcomes = runRequests(executor, plants, requests);
+    executor.endServing();
+    ASSERT_EQ(outcomes.size(), requests.size());
+    for (std::size_t k = 0; k < requests.size(); ++k) {
+      ScenarioOutcome here = runScenario(seed.plant, requests[k].set, requests[k].scenario, requests[k].settings);
+      here.held_out = requests[k].held_out;
+      ASSERT_TRUE(outcomes[k]);
+      EXPECT_EQ(outcomes[k]->toJson(), here.toJson()) << k;
+    }
+  } else {
+    serveRunRequests(executor, plants);
   }
   finishMessagePassing();
 }

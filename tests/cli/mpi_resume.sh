@@ -80,6 +80,14 @@ PYEOF
   same_json "$WORK/full/region.json" "$dir/region.json" > /dev/null 2>&1 || true  # simulations.reused differs
 }
 
+# A journal that only rank 0 reads is refused there: every rank ends with exit 2, no rank hangs.
+set +e
+timeout 120 "${MPIRUN[@]}" -n 2 "$EJTUNE" region "${ARGS[@]}" --resume "$WORK/nothing-here" > /dev/null 2> "$WORK/bad.err"
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || fail "--resume of a missing journal under mpirun exits $rc, not 2: $(cat "$WORK/bad.err")"
+grep -q -- "--resume" "$WORK/bad.err" || fail "the refusal does not name --resume: $(cat "$WORK/bad.err")"
+
 # 1. Ctrl-C to mpirun.
 start_and_wait "$WORK/int"
 kill -INT "$mpirun_pid"
