@@ -82,7 +82,7 @@ std::string indexMessage(std::size_t k) {
 }
 
 void sendOrThrow(MessagePassing& mp, int to, int tag, const std::string& bytes) {
-  if (!mp.send(to, tag, bytes)) throw std::runtime_error("rank " + std::to_string(mp.rank()) + ": " + mp.error());
+  if (!mp.send(to, tag, bytes)) throw std::runtime_error(mp.error());
 }
 
 // A message from `source` (−1: anyone), or nullopt when none is waiting.
@@ -93,7 +93,7 @@ struct Message {
 std::optional<Message> poll(MessagePassing& mp, int source) {
   Message m;
   if (mp.tryReceive(source, m.from, m.tag, m.bytes)) return m;
-  if (!mp.error().empty()) throw std::runtime_error("rank " + std::to_string(mp.rank()) + ": " + mp.error());
+  if (!mp.error().empty()) throw std::runtime_error(mp.error());
   return std::nullopt;
 }
 
@@ -287,7 +287,7 @@ TaskExecutor::Batch TaskExecutor::runRoot(std::size_t count, const BytesTask& ta
 TaskExecutor::Batch TaskExecutor::runOther(std::size_t count, const BytesTask& task) {
   MessagePassing& mp = *ranks_;
   if (pool_.size() == 0)  // its tasks would run inline and wait for assignments no one receives
-    throw std::runtime_error("rank " + std::to_string(mp.rank()) + ": no worker thread could be started");
+    throw std::runtime_error("no worker thread could be started (a process or memory limit)");
   const std::size_t slots = pool_.size() + kPrefetch;
   std::mutex lock;
   std::condition_variable changed;

@@ -113,4 +113,31 @@ kept_kill=$(simulated_points "$WORK/kill/points.jsonl")
 [[ $kept_kill -ge 40 ]] || fail "kill: only $kept_kill finished simulations kept"
 resume_and_check "$WORK/kill" "$kept_kill" 1
 
-echo "mpi_resume: ok ($kept_int points kept across Ctrl-C, $kept_kill across rank 2's death)"
+# 3. Rank 2 failing with an error (its memory held to 250 MB by ulimit -v: a simulation's
+#    allocation fails with bad_alloc, or its threads cannot start) ends the run on every rank, and
+#    rank 0 names rank 2 and says how to go on. Not for a sanitizer build (ASan cannot run under ulimit -v).
+note3="not run (sanitizer build)"
+if ! ldd "$EJTUNE" 2> /dev/null | grep -q libasan; then
+  cat > "$WORK/rank2-limited.sh" <<'SH'
+#!/usr/bin/env bash
+if [[ "$OMPI_COMM_WORLD_RANK" == 2 ]]; then ulimit -v 250000; fi
+exec "$@"
+SH
+  chmod +x "$WORK/rank2-limited.sh"
+  set +e
+  timeout 300 "${MPIRUN[@]}" -n 3 "$WORK/rank2-limited.sh" "$EJTUNE" region "${ARGS[@]}" --out "$WORK/task" \
+    > /dev/null 2> "$WORK/task.err"
+  rc=$?
+  set -e
+  if [[ $rc -eq 0 ]]; then
+    note3="not reproduced (rank 2 had memory enough under ulimit -v 250000)"
+  else
+    grep -q "rank 2 failed" "$WORK/task.err" || fail "rank 2's failure is not named: $(cat "$WORK/task.err")"
+    grep -q -- "--resume $WORK/task" "$WORK/task.err" || fail "a task failing: no word of --resume: $(cat "$WORK/task.err")"
+    kept_task=$(simulated_points "$WORK/task/points.jsonl")
+    resume_and_check "$WORK/task" "$kept_task" 1
+    note3="$kept_task across rank 2 failing: $(grep -o 'rank 2 failed[^;]*' "$WORK/task.err" | head -1)"
+  fi
+fi
+
+echo "mpi_resume: ok ($kept_int points kept across Ctrl-C, $kept_kill across rank 2's death, $note3)"
