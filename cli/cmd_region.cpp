@@ -253,11 +253,16 @@ int run(const RegionFlags& f) {
   options.executor = &executor;
   // mpirun ends a run it was told to stop (Ctrl-C) or whose rank died with SIGTERM to every rank:
   // rank 0 then says where the finished points are (each is journalled as it arrives).
+  // mpirun may drop what rank 0 writes while it ends the job, so where the points go is also
+  // said at the start, even with --quiet.
   static std::string stop_note;
   if (root && executor.ranks() > 1) {
     stop_note = "region: stopped (SIGTERM: mpirun was interrupted, or a rank failed); every finished point is kept in " +
                 journal->path() + "\nregion: continue with the same command and --resume " + out + "\n";
     installTerminationNote(stop_note.c_str());
+    std::cerr << "region: " << executor.ranks() << " ranks; every finished point goes to " << journal->path()
+              << " as it arrives: if the run is stopped, continue it with the same command and --resume " << out
+              << "\n";
   }
 
   const bool quiet = !f.progress.show(true) || !root;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A region run under mpirun (issue 14) that is stopped mid-way loses no finished point: rank 0
-# journals every point as it arrives, says where they are and how to go on, and `--resume`
+# journals every point as it arrives, says where they are and how to go on (at the start, since
+# mpirun may drop a rank's last words while it ends the job, and again when stopped), and `--resume`
 # (under mpirun or alone) reuses every one of them and ends where an uninterrupted run ends.
 # Two ways to stop: Ctrl-C to mpirun (it sends SIGTERM to every rank), and a rank killed hard
 # (SIGKILL to rank 2: mpirun names it and ends the others).
