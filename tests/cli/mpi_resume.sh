@@ -64,7 +64,8 @@ finish() {  # waits for mpirun; it must have failed (it was stopped)
 resume_and_check() {  # DIR KEPT RANKS
   local dir="$1" kept="$2" ranks="$3"
   if [[ $ranks -gt 1 ]]; then
-    "${MPIRUN[@]}" -n "$ranks" "$EJTUNE" region "${ARGS[@]}" --resume "$dir" --json > "$dir-resumed.json"
+    "${MPIRUN[@]}" -n "$ranks" "$EJTUNE" region "${ARGS[@]}" --resume "$dir" --json > "$dir-resumed.json" \
+      2> "$dir-resumed.err" || fail "resuming $dir under mpirun: $(tail -5 "$dir-resumed.err")"
   else
     "$EJTUNE" region "${ARGS[@]}" --resume "$dir" --json > "$dir-resumed.json"
   fi
