@@ -1,12 +1,17 @@
 # Shared by tests/cli/mpi_*.sh: mpirun as the tests run it (CI has 2 cores and runs as root), a
-# skip only when mpirun is absent, and the JSON comparison with timings stripped.
+# skip only when mpirun is absent or the build was configured without MPI (a missing plug-in in
+# a build with MPI fails), and the JSON comparison with timings stripped.
 # Expects EJTUNE and WORK set; defines MPIRUN (an array), same_json FILE FILE.
 if ! command -v mpirun > /dev/null; then
   echo "SKIP: mpirun not found (scripts/install-deps.sh installs openmpi-bin)"
   exit 0
 fi
+if grep -q "^EJTUNE_MPI:BOOL=OFF" "$(dirname "$EJTUNE")/CMakeCache.txt" 2> /dev/null; then
+  echo "SKIP: this build was configured with -DEJTUNE_MPI=OFF"
+  exit 0
+fi
 if [[ ! -e "$(dirname "$EJTUNE")/libejtune_mpi.so" ]]; then
-  echo "FAIL: $(dirname "$EJTUNE")/libejtune_mpi.so is missing: ejtune was built without MPI (EJTUNE_MPI=OFF)"
+  echo "FAIL: $(dirname "$EJTUNE")/libejtune_mpi.so is missing in a build with MPI (rebuild: ninja -C $(dirname "$EJTUNE"))"
   exit 1
 fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
