@@ -1,6 +1,8 @@
 // computeAlpha: the methods in turn (SPEC §3), and how the bracket prints itself (SPEC §8).
 #include "analysis/alpha.hpp"
 
+#include "model/text_format.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -28,14 +30,6 @@ nlohmann::json pointJson(const AlphaPoint& p) {
 
 // DIRECT-L's share: enough to see every hill of a 6-link arm, small next to the samples.
 long globalEvaluations(int n) { return std::min<long>(5000, 100L * n * n); }
-
-std::string vectorText(const Eigen::VectorXd& v) {
-  std::ostringstream s;
-  s << "[";
-  for (int i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
-  s << "]";
-  return s.str();
-}
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "analysis/check.hpp"
+#include "analysis/condition_alpha.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -23,10 +24,11 @@ void resolveAlpha(const Arm& arm, const CheckOptions& options, CheckResult& r) {
     r.alpha_source = "computed";
     r.alpha_lower = computed.lower;
     r.alpha_upper = computed.upper;
-    r.alpha_certified = computed.certified && std::isfinite(computed.upper);
-    // The conditions need sup‖∂g/∂q‖₂ from above: the certified upper end is the safe side. Without
-    // one, the lower end is all there is, and the conditions then prove nothing (see runCheck).
-    r.alpha = r.alpha_certified ? computed.upper : computed.lower;
+    // The rule and its reason: analysis/condition_alpha.hpp (without a certified upper end the
+    // conditions prove nothing, see runCheck).
+    const ConditionAlpha used = conditionAlpha(computed);
+    r.alpha_certified = used.certified;
+    r.alpha = used.value;
     r.alpha_details = computed.toJson();
     r.alpha_worst_case = computed.worst_case;
   }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "analysis/alpha.hpp"
+#include "analysis/condition_alpha.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
@@ -17,6 +18,7 @@
 #include "reports/region_horizon.hpp"
 #include "reports/region_journal.hpp"
 #include "reports/region_output.hpp"
+#include "reports/region_alpha.hpp"
 #include "tuner/thread_pool.hpp"
 
 namespace ejtune::cli {
@@ -161,19 +163,9 @@ int run(const RegionFlags& f) {
 
   // α for the conditions: the user's (taken as an upper bound), else the certified upper end of
   // the bracket, else the best lower bound (said so).
-  double alpha = 0.0;
-  std::string alpha_source;
-  if (!f.alpha.empty()) {
-    alpha = parseAlphaFlag(f.alpha);
-    alpha_source = "given";
-  } else {
-    AlphaOptions ao;
-    ao.max_seconds = 30.0;
-    const AlphaResult a = computeAlpha(base.arm, ao);
-    alpha = a.certified && std::isfinite(a.upper) ? a.upper : a.lower;
-    alpha_source = a.certified ? "certified upper bound (method " + a.method + ")"
-                               : "lower bound, not certified (" + a.stop_reason + "; method " + a.method + ")";
-  }
+  const ConditionAlpha used = f.alpha.empty() ? regionAlpha(base.arm) : givenAlpha(parseAlphaFlag(f.alpha));
+  const double alpha = used.value;
+  const std::string alpha_source = used.source;
   options.theory = [alpha](const RegionSetting& s) { return theoryVerdict(s, alpha); };
   options.static_map = [&base](const RegionSetting& s) { return staticVerdict(base, s); };
 

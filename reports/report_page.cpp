@@ -99,14 +99,6 @@ std::string base64Encode(const std::string& bytes) {
   return out;
 }
 
-std::string formatNumber(double value, int digits) {
-  if (std::isnan(value)) return "–";
-  if (std::isinf(value)) return value > 0 ? "∞" : "−∞";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, value);
-  return buf;
-}
-
 ReportPage::ReportPage(std::string title) : title_(std::move(title)) {
   markdown_ = "# " + markdownLine(title_) + "\n\n";
 }

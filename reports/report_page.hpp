@@ -8,6 +8,8 @@
 
 #include "reports/figure.hpp"
 
+#include "model/text_format.hpp"  // formatNumber
+
 namespace ejtune {
 
 class ReportPage {
@@ -44,7 +46,5 @@ std::string markdownLine(const std::string& text);
 /// The same inside [ ] (an image's alt text): brackets and backslashes escaped.
 std::string markdownLabel(const std::string& text);
 std::string base64Encode(const std::string& bytes);
-/// Formats a number with `digits` significant digits ("–" for NaN).
-std::string formatNumber(double value, int digits = 4);
 
 }  // namespace ejtune

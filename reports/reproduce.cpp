@@ -1,5 +1,8 @@
 #include "reports/reproduce.hpp"
 
+#include "analysis/condition_alpha.hpp"
+#include "model/text_format.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -22,12 +25,6 @@
 
 namespace ejtune {
 namespace {
-
-std::string vectorText(const Eigen::VectorXd& v, int digits = 4) {
-  std::string s;
-  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + formatNumber(v[i], digits);
-  return s;
-}
 
 nlohmann::json scenarioJson(const SeedScenario& s) {
   return {{"name", s.name},
@@ -150,8 +147,9 @@ ReproduceResult reproduceSeedScenarios(const ReproduceOptions& options) {
   AlphaOptions alpha_options;
   alpha_options.max_seconds = 10.0;
   const AlphaResult alpha = computeAlpha(arm, alpha_options);
-  result.alpha = alpha.certified && std::isfinite(alpha.upper) ? alpha.upper : alpha.lower;
-  result.alpha_source = alpha.certified ? "certified upper bound" : "lower bound, not certified";
+  const ConditionAlpha used = conditionAlpha(alpha);  // the conditions' α (analysis/condition_alpha.hpp)
+  result.alpha = used.value;
+  result.alpha_source = used.brief;
   for (auto& o : result.scenarios) {
     const SeedScenario& s = o.scenario;
     const IterativeGains gains{s.kp, s.kd, s.beta};
@@ -271,7 +269,7 @@ std::vector<RenderedFigure> writeReproduceReport(const ReproduceResult& result, 
     for (double e : o.measured.update_errors) errors += (errors.empty() ? "" : ", ") + formatNumber(e, 2);
     page.paragraph("The report saw: " + o.scenario.report_saw + ". ejtune: " + o.measured.summary +
                    ". ‖q_d − q‖ just before the updates: " + (errors.empty() ? "none" : errors) + " rad" +
-                   ". Peak torque [" + vectorText(o.iterative.peak_torque) + "] Nm. Data: " + o.scenario.name +
+                   ". Peak torque [" + numberList(o.iterative.peak_torque) + "] Nm. Data: " + o.scenario.name +
                    ".json, " + o.scenario.name + "/timeseries.csv.");
     for (size_t f = first_figure[k]; f < first_figure[k + 1]; ++f) page.figure(figures[f], o.scenario.name + "/");
   }
@@ -279,8 +277,8 @@ std::vector<RenderedFigure> writeReproduceReport(const ReproduceResult& result, 
   std::vector<std::vector<std::string>> params;
   for (const auto& o : result.scenarios) {
     const SeedScenario& s = o.scenario;
-    params.push_back({s.name, vectorText(s.stiffness), vectorText(s.kp), vectorText(s.kd), formatNumber(s.beta, 4),
-                      formatNumber(s.gamma, 3), vectorText(s.q_desired), formatNumber(s.horizon, 3), s.seed_figures});
+    params.push_back({s.name, numberList(s.stiffness), numberList(s.kp), numberList(s.kd), formatNumber(s.beta, 4),
+                      formatNumber(s.gamma, 3), numberList(s.q_desired), formatNumber(s.horizon, 3), s.seed_figures});
   }
   page.table({"scenario", "K [Nm/rad]", "K_P", "K_D", "β", "γ", "q_d [rad]", "horizon [s]", "seed figures"}, params);
   page.write(dir + "/index.html", dir + "/report.md");

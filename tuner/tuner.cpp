@@ -1,5 +1,8 @@
 #include "tuner/tuner.hpp"
 
+#include "analysis/condition_alpha.hpp"
+#include "model/text_format.hpp"
+
 #include "model/uncertain_plant.hpp"
 
 #include <chrono>
@@ -21,14 +24,6 @@ using Clock = std::chrono::steady_clock;
 
 // Most scenarios stage 1 evaluates; the worst ones at the start grid's best point are kept.
 constexpr std::size_t kSurrogateScenarios = 8;
-
-std::string vectorText(const Eigen::VectorXd& v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << "[";
-  for (int i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
-  return s.str() + "]";
-}
 
 // Stage 2's integration budget per simulated second and radian per second of the plant's fastest
 // rate, and its floor (reasons where they are used, in stage2Options).
@@ -123,17 +118,18 @@ bool alphaStep(const Arm& arm, const TuneOptions& options, TuneResult& result, c
     AlphaOptions alpha_options = options.alpha_options;
     alpha_options.progress = options.progress;
     result.alpha_result = computeAlpha(arm, alpha_options);
-    result.alpha = result.alpha_result->upper;
+    const ConditionAlpha used = conditionAlpha(*result.alpha_result);  // analysis/condition_alpha.hpp
+    result.alpha = used.value;
     say("α ∈ [" + std::to_string(result.alpha_result->lower) + ", " + std::to_string(result.alpha_result->upper) +
         "]" + (result.alpha_result->certified ? " (certified)" : " (not certified)"));
-    if (!result.alpha_result->certified || !std::isfinite(result.alpha)) {
+    if (!used.certified) {
       if (strict) {
+        result.alpha = result.alpha_result->upper;  // reported as computed (+inf: null)
         result.feasible = false;
         result.reason = "α has no certified upper bound (" + result.alpha_result->stop_reason +
                         "), so (a) and (b) cannot be imposed; give --alpha or use --mode relaxed";
         return false;
       }
-      result.alpha = result.alpha_result->lower;
       result.warnings.push_back("α is not certified: the conditions use its lower bound " +
                                 std::to_string(result.alpha));
     }
