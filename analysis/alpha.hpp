@@ -20,6 +20,7 @@
 #include <Eigen/Dense>
 
 #include "model/arm.hpp"
+#include "model/option_problem.hpp"
 
 namespace ejtune {
 
@@ -45,6 +46,11 @@ struct AlphaOptions {
   /// An arm with an uncertain payload or link masses: α is the sup over q and those parameters
   /// (alpha_uncertain.hpp). false: the nominal arm only.
   bool over_uncertainty = true;
+
+  /// The first option out of its domain (alpha_options.cpp), named with its flag.
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("AlphaOptions", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "AlphaOptions"); }
 };
 
 struct AlphaResult {

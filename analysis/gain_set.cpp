@@ -132,4 +132,22 @@ void writeGainSet(const std::string& path, const GainSet& set) {
   writeFileAtomically(path, std::string(out.c_str()) + "\n");
 }
 
+std::optional<OptionProblem> GainSet::problem() const {
+  if ((gains.kp.array() <= 0).any() || gains.kp.hasNaN()) return OptionProblem{"gains.kp", "kp", "K_P must be positive"};
+  if ((gains.kd.array() < 0).any() || gains.kd.hasNaN()) return OptionProblem{"gains.kd", "kd", "K_D must be non-negative"};
+  if (!(gains.beta > 0)) return OptionProblem{"gains.beta", "beta", "β must be positive"};
+  if (gamma && !std::isfinite(*gamma)) return OptionProblem{"gamma", "gamma", "must be a finite number"};
+  if (!(trigger.period > 0)) return OptionProblem{"trigger.period", "period", "must be positive"};
+  if (trigger.period < kShortestPeriod)
+    return OptionProblem{"trigger.period", "period",
+                         "must be at least 0.001 s (one servo cycle); shorter periods are below what the simulation "
+                         "resolves and would need a step per period"};
+  if (!(trigger.threshold > 0)) return OptionProblem{"trigger.threshold", "threshold", "must be positive"};
+  if (!(trigger.min_dwell >= 0)) return OptionProblem{"trigger.min_dwell", "min-dwell", "must be non-negative"};
+  if (!(ramp >= 0)) return OptionProblem{"ramp", "ramp", "must be non-negative"};
+  for (int i = 0; i < ramp_speed.size(); ++i)
+    if (!(ramp_speed[i] > 0)) return OptionProblem{"ramp_speed", "ramp-speed", "every entry must be positive"};
+  return std::nullopt;
+}
+
 }  // namespace ejtune

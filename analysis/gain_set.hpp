@@ -7,6 +7,7 @@
 
 #include "analysis/iterative_controller.hpp"
 #include "analysis/update_trigger.hpp"
+#include "model/option_problem.hpp"
 
 namespace ejtune {
 
@@ -16,6 +17,12 @@ struct GainSet {
   UpdateTrigger trigger;
   double ramp = 0.0;            ///< reference ramp S [s], 0 = a step
   Eigen::VectorXd ramp_speed;   ///< V_j [rad/s]: each ramp stretched to keep its peak speed ≤ V_j (empty: none)
+
+  /// The first value out of its domain (K_P > 0, K_D ≥ 0, β > 0, γ finite, T ≥ 1 ms, thr > 0,
+  /// min_dwell ≥ 0, ramp ≥ 0, V_j > 0), with the flag that sets it; nullopt when all are in.
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("GainSet", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "GainSet"); }
 
   /// The controller this set describes, on its way to q_desired.
   IterativeController controller(const Eigen::VectorXd& q_desired) const {

@@ -6,12 +6,14 @@
 
 #include <atomic>
 #include <limits>
+#include <optional>
 
 #include "analysis/controller.hpp"
 #include "analysis/integrator.hpp"
 #include "analysis/simulation_result.hpp"
 #include "analysis/update_trigger.hpp"
 #include "model/elastic_plant.hpp"
+#include "model/option_problem.hpp"
 
 namespace ejtune {
 
@@ -49,6 +51,11 @@ struct SimulationOptions {
   /// cut_off. A run with t_c ≤ converge_by is simulated exactly as without it.
   double converge_by = std::numeric_limits<double>::infinity();
   const std::atomic<bool>* cancel = nullptr;  ///< set to stop early (Ctrl-C); the run so far is kept
+
+  /// The first option out of its domain (simulation_options.cpp), named with its flag.
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("SimulationOptions", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "SimulationOptions"); }
 };
 
 /// Runs controller on plant from x0 (4N state) towards q_desired.

@@ -53,10 +53,6 @@ int run(const SimulateFlags& f) {
   options.tolerance = positiveScalarFlag(f.run.tol, "--tol", options.tolerance);
   if (!f.rtol.empty()) options.relative_tolerance = parseScalarFlag(f.rtol, "--rtol");
   if (!f.atol.empty()) options.absolute_tolerance = parseScalarFlag(f.atol, "--atol");
-  // Odeint's error control divides by atol + rtol·|x|: a zero atol rejects every step at a state
-  // component that is zero (the resting velocities), a negative one accepts garbage.
-  if (!(options.relative_tolerance > 0)) throw InputError("--rtol", 0, "--rtol", "must be positive");
-  if (!(options.absolute_tolerance > 0)) throw InputError("--atol", 0, "--atol", "must be positive");
   applyLimits(resolveLimits(f.run.limits, arm), options);
   if (!f.integrator.empty()) {
     const auto integrator = parseIntegrator(f.integrator);
@@ -71,6 +67,7 @@ int run(const SimulateFlags& f) {
     if (!(steps >= 1) || steps > 1e12) throw InputError("--max-steps", 0, "--max-steps", "must be in [1, 1e12]");
     options.max_steps = static_cast<long>(steps);
   }
+  if (const auto problem = options.problem()) throw flagError(*problem);  // SimulationOptions' rules
   const Eigen::VectorXd ki = f.run.ki.empty() ? Eigen::VectorXd(0.5 * set.gains.kp / set.gains.beta)
                                               : parseVectorFlag(f.run.ki, n, "--ki");
   if ((ki.array() < 0).any()) throw InputError("--ki", 0, "--ki", "K_I must be non-negative");

@@ -95,6 +95,7 @@ int run(const TuneFlags& f) {
   options.threads = clampThreads(f.threads, "--threads");
   options.global = !f.no_global;
   options.progress = f.progress.show(true);
+  if (const auto problem = options.problem()) throw flagError(*problem);  // TuneOptions' rules
 
   const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
   const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.scenario.seed);

@@ -49,6 +49,7 @@ int run(const VerifyFlags& f) {
   options.run.tolerance = positiveScalarFlag(f.tol, "--tol", options.run.tolerance);
   options.run.limits = resolveLimits(f.limits, arm);
   options.run.max_horizon = positiveScalarFlag(f.max_horizon, "--duration", options.run.max_horizon);
+  if (const auto problem = options.problem()) throw flagError(*problem);  // VerificationOptions' rules
   const ElasticJointPlant plant(arm, parseDriveModel(f.model));
   const std::string out = prepareOutDir(f.output);
 

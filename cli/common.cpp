@@ -237,9 +237,6 @@ GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
     if (!have_kd) throw InputError("--kd", 0, "--kd", "is required (or --gains FILE)");
     if (!have_beta) throw InputError("--beta", 0, "--beta", "is required (or --gains FILE)");
   }
-  if (have_kp && (set.gains.kp.array() <= 0).any()) throw InputError("--kp", 0, "--kp", "K_P must be positive");
-  if (have_kd && (set.gains.kd.array() < 0).any()) throw InputError("--kd", 0, "--kd", "K_D must be non-negative");
-  if (have_beta && !(set.gains.beta > 0)) throw InputError("--beta", 0, "--beta", "β must be positive");
   if (!flags.gamma.empty()) set.gamma = parseScalarFlag(flags.gamma, "--gamma");
   if (!flags.trigger.empty()) set.trigger.kind = parseTriggerKind(flags.trigger);
   if (!flags.period.empty()) set.trigger.period = parseScalarFlag(flags.period, "--period");
@@ -247,14 +244,7 @@ GainSet resolveGainSet(const GainFlags& flags, int n, bool require) {
   if (!flags.min_dwell.empty()) set.trigger.min_dwell = parseScalarFlag(flags.min_dwell, "--min-dwell");
   if (!flags.ramp.empty()) set.ramp = parseScalarFlag(flags.ramp, "--ramp");
   if (!flags.ramp_speed.empty()) set.ramp_speed = parseLimitFlag(flags.ramp_speed, n, "--ramp-speed");
-  if (!(set.trigger.period > 0)) throw InputError("--period", 0, "--period", "must be positive");
-  if (!flags.period.empty() && set.trigger.period < kShortestPeriod)
-    throw InputError("--period", 0, "--period",
-                     "must be at least 0.001 s (one servo cycle); shorter periods are below what the simulation "
-                     "resolves and would need a step per period");
-  if (!(set.trigger.threshold > 0)) throw InputError("--threshold", 0, "--threshold", "must be positive");
-  if (!(set.trigger.min_dwell >= 0)) throw InputError("--min-dwell", 0, "--min-dwell", "must be non-negative");
-  if (!(set.ramp >= 0)) throw InputError("--ramp", 0, "--ramp", "must be non-negative");
+  if (const auto problem = set.problem()) throw flagError(*problem);  // the library's rules (GainSet::problem)
   if (set.ramp > set.trigger.period && set.trigger.kind != UpdateTrigger::Kind::velocity)
     std::cerr << "ejtune: warning: the ramp (" << set.ramp << " s) is longer than the period ("
               << set.trigger.period << " s): an update then cuts the ramp short and u jumps there\n";

@@ -70,6 +70,11 @@ struct TuneOptions {
   /// Set to stop (Ctrl-C): the stage running ends at its next check, the result keeps what was
   /// finished (the best gains so far, unverified) and says where it stopped.
   const std::atomic<bool>* cancel = nullptr;
+
+  /// The first option out of its domain (tune_options.cpp), named with its flag.
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("TuneOptions", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "TuneOptions"); }
 };
 
 struct TuneResult {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "model/option_problem.hpp"
 #include "tuner/scenario_run.hpp"
 #include "tuner/thread_pool.hpp"
 
@@ -16,6 +17,11 @@ namespace ejtune {
 struct VerificationOptions {
   RunSettings run;       ///< tolerance, torque limit, horizons, integrator
   bool progress = false; ///< one line per scenario on stderr
+
+  /// The first option out of its domain, named with its flag (tolerance, horizon, limits).
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("VerificationOptions", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "VerificationOptions"); }
 };
 
 /// Counts and times over a group of scenario outcomes.
