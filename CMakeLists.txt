@@ -58,16 +58,27 @@ if(EJTUNE_SANITIZE)
   set(EJTUNE_STATIC_CXX_RUNTIME OFF CACHE BOOL "the sanitizers' runtimes need the shared libstdc++" FORCE)
 endif()
 
-# One static library per layer; each links only the layers before it (STYLE.md).
+include(GNUInstallDirs)
+
+# One static library per layer; each links only the layers before it (STYLE.md). The sources
+# include each other as "model/arm.hpp", ...: in the build tree from the source root, once
+# installed from P/include/ejtune (cmake/install.cmake), so the headers need no rewriting.
+# Position-independent, so that the Python module (a shared object) and downstream shared
+# libraries can link them; -fno-semantic-interposition keeps the optimizer's freedom of -fPIE
+# (calls inside the library may be inlined: nothing interposes them).
 function(ejtune_layer name dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.cpp)
   if(sources)
     add_library(${name} STATIC ${sources})
-    target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
+    set(scope PUBLIC)
+    set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${name} PRIVATE -fno-semantic-interposition)
   else()  # a layer that has only headers so far
     add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${CMAKE_SOURCE_DIR})
+    set(scope INTERFACE)
   endif()
+  target_include_directories(${name} ${scope}
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ejtune>)
 endfunction()
 
 # PUBLIC for a static layer, INTERFACE for a header-only one.
@@ -81,14 +92,27 @@ function(ejtune_link name)
 endfunction()
 
 ejtune_layer(ejtune_model model)
-ejtune_link(ejtune_model Eigen3::Eigen ${EJTUNE_YAML} nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# yaml-cpp: the static archive in the build (see above); an installed package links the
+# consumer's yaml-cpp target (ejtuneConfig.cmake finds it).
+ejtune_link(ejtune_model Eigen3::Eigen $<BUILD_INTERFACE:${EJTUNE_YAML}> $<INSTALL_INTERFACE:yaml-cpp>
+            nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# The version, from project() above: ejtune --version and <ejtune/version.hpp>. The umbrella
+# header <ejtune/ejtune.hpp> lives in include/; both reach every layer through ejtune_model.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/ejtune/version.hpp @ONLY)
+target_include_directories(ejtune_model PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Where the installed plug-ins are (model/plugin.cpp): <libdir>/ejtune of the configured prefix.
+set(EJTUNE_PLUGIN_INSTALL_SUBDIR ${CMAKE_INSTALL_LIBDIR}/ejtune)
+target_compile_definitions(ejtune_model PRIVATE
+  EJTUNE_PLUGIN_INSTALL_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/ejtune" EJTUNE_PLUGIN_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 
 # Plug-ins (model/plugin.hpp): libraries that only some commands need, loaded when first used
 # rather than linked into every ejtune process. urdfdom reads `kind: urdf` arms; Ipopt (with
 # MUMPS, LAPACK, libgfortran) is stage 1 of `tune` — linked, it cost each process ~4 ms.
 function(ejtune_plugin target source)
-  add_library(${target} MODULE ${CMAKE_SOURCE_DIR}/${source})
-  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})
+  add_library(${target} MODULE ${PROJECT_SOURCE_DIR}/${source})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${target} PRIVATE ${ARGN})
   set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endfunction()
@@ -109,7 +133,13 @@ add_dependencies(ejtune_tuner ejtune_ipopt)
 ejtune_layer(ejtune_reports reports)
 ejtune_link(ejtune_reports ejtune_tuner CGAL::CGAL)
 
-file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.cpp)
+# The whole library, for downstream projects (ejtune::ejtune) and the Python module.
+add_library(ejtune_library INTERFACE)
+target_link_libraries(ejtune_library INTERFACE ejtune_reports)
+set_target_properties(ejtune_library PROPERTIES EXPORT_NAME ejtune)
+add_library(ejtune::ejtune ALIAS ejtune_library)
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.cpp)
 add_executable(ejtune ${cli_sources})
 target_link_libraries(ejtune PRIVATE ejtune_reports CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(ejtune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -121,6 +151,29 @@ option(EJTUNE_STATIC_CXX_RUNTIME "Link libstdc++ and libgcc into ejtune statical
 if(EJTUNE_STATIC_CXX_RUNTIME)
   target_link_options(ejtune PRIVATE -static-libstdc++ -static-libgcc)
 endif()
+
+# The Python module (python/): ON when pybind11 and the interpreter's headers are found. The
+# interpreter is Debian's /usr/bin/python3 (with numpy; a pyenv python on PATH may lack it)
+# unless Python3_EXECUTABLE says otherwise; pybind11 is told to use the same (FindPython).
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for and tested with")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+set(PYBIND11_FINDPYTHON ON)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(pybind11_FOUND AND Python3_FOUND)
+  set(ejtune_python_default ON)
+else()
+  set(ejtune_python_default OFF)
+endif()
+option(EJTUNE_PYTHON "Build the Python module (pybind11)" ${ejtune_python_default})
+if(EJTUNE_PYTHON)
+  add_subdirectory(python)
+endif()
+
+include(cmake/install.cmake)
 
 if(EJTUNE_BUILD_TESTS)
   enable_testing()

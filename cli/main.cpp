@@ -6,6 +6,7 @@
 #include <new>
 
 #include "cli/error_report.hpp"
+#include "ejtune/version.hpp"
 #include "cli/flag_values.hpp"
 #include "cli/subcommand.hpp"
 #include "model/input_error.hpp"
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
   const bool json = jsonRequested(argc, argv);
   CLI::App app{"ejtune: iterative gravity learning for elastic-joint robots"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ejtune 0.1.0");
+  app.set_version_flag("--version", std::string("ejtune ") + ejtune::kVersion);
   auto& list = subcommands();
   std::sort(list.begin(), list.end(), [](const Subcommand& a, const Subcommand& b) { return a.order < b.order; });
   std::vector<std::pair<CLI::App*, std::function<int()>>> runs;

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -9,20 +10,49 @@
 #include <stdexcept>
 #include <vector>
 
+// Where `cmake --install` puts the plug-ins, from the prefix configured at build time
+// (CMakeLists.txt); an install elsewhere (--prefix P) is found through addPluginDirectory.
+#ifndef EJTUNE_PLUGIN_INSTALL_DIR
+#define EJTUNE_PLUGIN_INSTALL_DIR ""
+#endif
+#ifndef EJTUNE_PLUGIN_LIBDIR
+#define EJTUNE_PLUGIN_LIBDIR "lib"
+#endif
+
 namespace ejtune {
 
 namespace {
+
+// Construct-on-first-use: addPluginDirectory may run from another file's static initializer.
+std::mutex& registryMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+std::vector<std::string>& addedDirectories() {
+  static std::vector<std::string> directories;
+  return directories;
+}
+std::vector<std::string>& loadedFiles() {
+  static std::vector<std::string> files;
+  return files;
+}
 
 std::vector<std::filesystem::path> candidates(const PluginSpec& spec) {
   namespace fs = std::filesystem;
   std::vector<fs::path> paths;
   if (const char* env = std::getenv(spec.env); env != nullptr && *env != '\0') paths.emplace_back(env);
+  if (const char* dir = std::getenv("EJTUNE_PLUGIN_DIR"); dir != nullptr && *dir != '\0')
+    paths.push_back(fs::path(dir) / spec.file);
+  for (const auto& dir : addedDirectories()) paths.push_back(fs::path(dir) / spec.file);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     paths.push_back(exe.parent_path() / spec.file);
     paths.push_back(exe.parent_path().parent_path() / "lib" / "ejtune" / spec.file);
+    if (std::string(EJTUNE_PLUGIN_LIBDIR) != "lib")
+      paths.push_back(exe.parent_path().parent_path() / EJTUNE_PLUGIN_LIBDIR / "ejtune" / spec.file);
   }
+  if (*EJTUNE_PLUGIN_INSTALL_DIR != '\0') paths.push_back(fs::path(EJTUNE_PLUGIN_INSTALL_DIR) / spec.file);
   if (*spec.build_path != '\0') paths.emplace_back(spec.build_path);
   return paths;
 }
@@ -48,6 +78,7 @@ void* load(const PluginSpec& spec) {
       dlclose(handle);
       continue;
     }
+    loadedFiles().push_back(path.string());
     return entry;
   }
   throw std::runtime_error("cannot load the plug-in " + std::string(spec.file) + " (" + spec.purpose +
@@ -58,15 +89,26 @@ void* load(const PluginSpec& spec) {
 }  // namespace
 
 void* pluginEntry(const PluginSpec& spec) {
-  static std::mutex mutex;
   static std::map<std::string, void*> loaded;  // a failure is not kept: it is retried, and says why again
   const std::string key = std::string(spec.file) + ":" + spec.entry + ":" + std::to_string(spec.version);
-  const std::lock_guard<std::mutex> lock(mutex);
+  const std::lock_guard<std::mutex> lock(registryMutex());
   auto it = loaded.find(key);
   if (it != loaded.end()) return it->second;
   void* entry = load(spec);
   loaded.emplace(key, entry);
   return entry;
+}
+
+void addPluginDirectory(const std::string& directory) {
+  const std::lock_guard<std::mutex> lock(registryMutex());
+  auto& directories = addedDirectories();
+  if (std::find(directories.begin(), directories.end(), directory) == directories.end())
+    directories.push_back(directory);
+}
+
+std::vector<std::string> loadedPluginFiles() {
+  const std::lock_guard<std::mutex> lock(registryMutex());
+  return loadedFiles();
 }
 
 }  // namespace ejtune

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace ejtune {
 
@@ -21,8 +22,20 @@ struct PluginSpec {
 };
 
 /// The address of spec.entry, loading the plug-in on first use (thread-safe). Search order:
-/// $env, next to the running executable, ../lib/ejtune/ beside it, the build tree. Throws
-/// std::runtime_error naming every place it looked.
+///   $env (the file itself), then in the directory $EJTUNE_PLUGIN_DIR,
+///   the directories given to addPluginDirectory (the Python module and an installed package's
+///   downstream executables add the prefix's lib/ejtune, wherever the prefix went),
+///   next to the running executable, ../lib/ejtune/ and ../<libdir>/ejtune/ beside it,
+///   <libdir>/ejtune of the configured install prefix, the build tree.
+/// Throws std::runtime_error naming every place it looked.
 void* pluginEntry(const PluginSpec& spec);
+
+/// Adds a directory to look for plug-ins in, before the executable's (thread-safe, idempotent).
+/// For code that knows where its package was installed while the executable does not (a Python
+/// interpreter, a downstream program).
+void addPluginDirectory(const std::string& directory);
+
+/// The file each plug-in loaded so far came from, in load order (for diagnostics and tests).
+std::vector<std::string> loadedPluginFiles();
 
 }  // namespace ejtune

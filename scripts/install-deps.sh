@@ -13,6 +13,7 @@ packages=(
   libmujoco-dev   # MuJoCo: the independent reference simulator for URDF arms (bench/reference/)
   gnuplot-nox chromium
   python3 python3-numpy python3-scipy python3-yaml hyperfine
+  pybind11-dev python3-pybind11 python3-pytest   # the Python module (python/) and its pytest suite
 )
 
 SUDO=""

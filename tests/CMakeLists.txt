@@ -19,3 +19,18 @@ foreach(script ${script_tests})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ejtune> ${CMAKE_SOURCE_DIR})
 endforeach()
+
+# The Python module's pytest suite (tests/python/), on the build tree's module.
+if(EJTUNE_PYTHON)
+  add_test(NAME python.pytest
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${EJTUNE_PYTHON_BUILD_DIR};EJTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+# The package: install into an empty prefix, build tests/downstream/ against it and import the
+# Python module from it. It hides the build tree's plug-ins while it runs, so it runs alone.
+add_test(NAME install.package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_COMMAND} ${Python3_EXECUTABLE})
+set_tests_properties(install.package PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
