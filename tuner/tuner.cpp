@@ -337,7 +337,9 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
                 const std::vector<Scenario>& held_out, const TuneOptions& options) {
   const auto t0 = Clock::now();
   const Say say = [&](const std::string& line) {
-    if (options.progress) std::cerr << "tune: " << line << "\n";
+    if (!options.progress) return;
+    if (options.on_progress) options.on_progress(line);
+    else std::cerr << "tune: " << line << "\n";
   };
   auto finish = [&](TuneResult& r) {
     r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -70,6 +71,9 @@ struct TuneOptions {
   /// Set to stop (Ctrl-C): the stage running ends at its next check, the result keeps what was
   /// finished (the best gains so far, unverified) and says where it stopped.
   const std::atomic<bool>* cancel = nullptr;
+
+  /// With progress: where tune's own lines go instead of stderr (stage 1 and 2 still print theirs).
+  std::function<void(const std::string&)> on_progress;
 
   /// The first option out of its domain (tune_options.cpp), named with its flag.
   std::optional<OptionProblem> problem() const;

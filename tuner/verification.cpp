@@ -108,7 +108,8 @@ VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& se
     o.held_out = all[k].second;
     if (options.progress) {
       std::lock_guard lock(progress_mutex);
-      std::cerr << "verify: " << o.briefReport() << "\n";
+      if (options.on_progress) options.on_progress(o.briefReport());
+      else std::cerr << "verify: " << o.briefReport() << "\n";
     }
     result.outcomes[k] = std::move(o);
   });

@@ -3,6 +3,7 @@
 // peak torques and deflections.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -17,6 +18,8 @@ namespace ejtune {
 struct VerificationOptions {
   RunSettings run;       ///< tolerance, torque limit, horizons, integrator
   bool progress = false; ///< one line per scenario on stderr
+  /// With progress: where the lines go instead of stderr (called serialized, from pool threads).
+  std::function<void(const std::string&)> on_progress;
 
   /// The first option out of its domain, named with its flag (tolerance, horizon, limits).
   std::optional<OptionProblem> problem() const;

@@ -42,6 +42,30 @@ unsigned threadsFrom(Keywords& kw) {
   return clampThreads(static_cast<unsigned>(requested), "threads");
 }
 
+/// progress=True prints on stderr as the command line does; progress=callable gets each line
+/// instead (called with the GIL taken, from the threads doing the work; `callback` must outlive
+/// the run).
+bool progressFrom(Keywords& kw, py::object& callback, std::function<void(const std::string&)>& sink) {
+  if (!kw.has("progress")) {
+    kw.flag("progress", false);
+    return false;
+  }
+  const py::object value = py::reinterpret_borrow<py::object>(kw.peek("progress"));
+  if (!PyCallable_Check(value.ptr())) return kw.flag("progress", false);  // True / False
+  kw.flag("progress", true);
+  callback = value;
+  const PyObject* fn = callback.ptr();
+  sink = [fn](const std::string& line) {
+    py::gil_scoped_acquire gil;
+    try {
+      py::handle(const_cast<PyObject*>(fn))(line);
+    } catch (py::error_already_set& e) {
+      e.discard_as_unraisable("ejtune progress callback");
+    }
+  };
+  return true;
+}
+
 /// verify's result, with the plants when asked for.
 struct Verification {
   VerificationResult result;
@@ -95,7 +119,8 @@ void bindVerifyAndTune(py::module_& m) {
         const GainSet set = gainSetFrom(kw, arm.dof(), true);
         const std::vector<Scenario> scenarios = scenariosFrom(kw, arm);
         VerificationOptions o;
-        o.progress = kw.flag("progress", false);
+        py::object callback;
+        o.progress = progressFrom(kw, callback, o.on_progress);
         o.run.tolerance = kw.number("tol", o.run.tolerance);
         o.run.limits = limitsFrom(kw, arm);
         o.run.max_horizon = kw.number("duration", kw.number("max_horizon", o.run.max_horizon));
@@ -173,7 +198,8 @@ void bindVerifyAndTune(py::module_& m) {
         o.max_horizon = kw.number("max_horizon", o.max_horizon);
         o.threads = threadsFrom(kw);
         o.global = !kw.flag("no_global", false);
-        o.progress = kw.flag("progress", false);
+        py::object callback;
+        o.progress = progressFrom(kw, callback, o.on_progress);
         const std::vector<Scenario> scenarios = scenariosFrom(kw, arm);
         const long holdout = kw.count("holdout", 0).value_or(4);
         const auto seed = static_cast<std::uint64_t>(kw.count("seed", 0).value_or(1));

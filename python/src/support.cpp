@@ -25,6 +25,11 @@ bool Keywords::has(const std::string& name) const {
   return kwargs_.contains(name) && !kwargs_[py::str(name)].is_none();
 }
 
+py::handle Keywords::peek(const std::string& name) const {
+  if (!has(name)) return py::handle();
+  return kwargs_[py::str(name)];
+}
+
 py::handle Keywords::get(const std::string& name) {
   used_.insert(name);
   if (!has(name)) return py::handle();

@@ -55,6 +55,8 @@ class Keywords {
   /// Throws the problem as an InputError naming its keyword (the flag with _ for -).
   void raise(const std::optional<OptionProblem>& problem) const;
   const std::string& where() const { return where_; }
+  /// The raw value of a keyword (a null handle when absent or None), without marking it used.
+  py::handle peek(const std::string& name) const;
 
  private:
   py::handle get(const std::string& name);
