@@ -35,6 +35,11 @@ struct CheckOptions {
   StaticMapOptions static_map;
   bool global_gain = true;                 ///< estimate the global gain of the map
   GlobalGainOptions global;
+
+  /// The first option out of its domain (check_options.cpp), named with its flag.
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("CheckOptions", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "CheckOptions"); }
 };
 
 struct CheckResult {

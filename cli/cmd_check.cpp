@@ -69,6 +69,7 @@ int run(const CheckFlags& f) {
   }
   options.global_gain = !f.no_global;
   options.alpha_options.progress = f.progress.show(false);
+  if (const auto problem = options.problem()) throw flagError(*problem);  // CheckOptions' rules
   const std::string out = prepareOutDir(f.output);
 
   endRunOnInterrupt("check", f.output, "before the checks were done; nothing was written");

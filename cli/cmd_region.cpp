@@ -128,9 +128,9 @@ int run(const RegionFlags& f) {
   RegionOptions options;
   options.x = parseRegionAxis(f.x, "--x");
   options.y = parseRegionAxis(f.y, "--y");
-  if (options.x.name == options.y.name) throw InputError("--y", 0, "--y", "must differ from --x (" + options.x.key() + ")");
-  if (f.resolution < 3 || f.resolution > 1000) throw InputError("--resolution", 0, "--resolution", "must be in [3, 1000]");
-  if (f.coarse < 2 || f.coarse > f.resolution) throw InputError("--coarse", 0, "--coarse", "must be in [2, --resolution]");
+  options.resolution = f.resolution;
+  options.coarse = f.coarse;
+  if (const auto problem = options.problem()) throw flagError(*problem);  // RegionOptions' rules
   if (f.threads < 0) throw InputError("--threads", 0, "--threads", "must be positive");
   // The horizon must let a point converge in SPEC §2's sense with the longest period of the plane.
   UpdateTrigger longest = base.set.trigger;
@@ -142,8 +142,6 @@ int run(const RegionFlags& f) {
     warnings.push_back(*w);
     std::cerr << "region: warning: " << *w << "\n";
   }
-  options.resolution = f.resolution;
-  options.coarse = f.coarse;
   options.threads = static_cast<int>(clampThreads(f.threads > 0 ? static_cast<unsigned>(f.threads)
                                                                   : std::max(1u, std::thread::hardware_concurrency()),
                                                    "--threads"));

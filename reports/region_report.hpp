@@ -52,6 +52,11 @@ struct RegionOptions {
   /// Called (serialized) after every finished point with the sampler's state.
   std::function<void(const std::string& stage, const SamplerProgress&)> progress;
   const std::atomic<bool>* cancel = nullptr;
+
+  /// The first option out of its domain (region_options.cpp), named with its flag.
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("RegionOptions", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "RegionOptions"); }
 };
 
 /// One verdict's region.

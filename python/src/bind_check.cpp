@@ -29,23 +29,19 @@ void bindCheck(py::module_& m) {
         const GainSet set = gainSetFrom(kw, n, false);
         CheckOptions o;
         o.conditions.gamma = set.gamma;
-        if (const auto a = kw.number("alpha")) {
-          if (!(*a > 0) || !std::isfinite(*a)) kw.fail("alpha", "must be a positive finite number");
-          o.alpha = *a;
-        }
+        o.alpha = kw.number("alpha");
         o.q_desired = kw.vector("qd", n);
         if (kw.has("q0") && !o.q_desired) kw.fail("q0", "needs qd (it starts the static sequence)");
         o.q0 = kw.vector("q0", n);
         o.static_map.tolerance = kw.number("tol", o.static_map.tolerance);
-        if (!(o.static_map.tolerance > 0)) kw.fail("tol", "must be a positive finite number");
         if (const auto it = kw.count("iterations", 1)) o.static_map.max_iterations = static_cast<int>(*it);
         o.conditions.reduction = kw.number("reduction", o.conditions.reduction);
-        if (!(o.conditions.reduction > 0 && o.conditions.reduction < 1)) kw.fail("reduction", "must be between 0 and 1");
         if (const auto s = kw.count("samples", 1)) o.global.samples = o.alpha_options.samples = *s;
         if (const auto s = kw.count("seed", 0)) o.global.seed = o.alpha_options.seed = static_cast<std::uint64_t>(*s);
         o.global_gain = !kw.flag("no_global", false);
         o.alpha_options.progress = kw.flag("progress", false);
         kw.finish();
+        kw.raise(o.problem());
         return runInterruptible([&](const std::atomic<bool>*) { return runCheck(arm, set.gains, o); });
       },
       py::arg("arm"),

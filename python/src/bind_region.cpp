@@ -54,13 +54,11 @@ void bindRegion(py::module_& m) {
         if (!y) kw.fail("y", "is required (NAME:LO:HI)");
         o.x = parseRegionAxis(*x, "x");
         o.y = parseRegionAxis(*y, "y");
-        if (o.x.name == o.y.name) kw.fail("y", "must differ from x (" + o.x.key() + ")");
-        o.resolution = static_cast<int>(kw.count("resolution", 3).value_or(40));
-        o.coarse = static_cast<int>(kw.count("coarse", 2).value_or(9));
-        if (o.resolution > 1000) kw.fail("resolution", "must be in [3, 1000]");
-        if (o.coarse > o.resolution) kw.fail("coarse", "must be in [2, resolution]");
+        o.resolution = static_cast<int>(kw.count("resolution", 0).value_or(40));
+        o.coarse = static_cast<int>(kw.count("coarse", 0).value_or(9));
         o.threads = static_cast<int>(
-            kw.count("threads", 1).value_or(std::max(1u, std::thread::hardware_concurrency())));
+            kw.count("threads", 0).value_or(std::max(1u, std::thread::hardware_concurrency())));
+        kw.raise(o.problem());
         o.simulated = !kw.flag("no_simulation", false);
         UpdateTrigger longest = base.set.trigger;
         for (const RegionAxis* a : {&o.x, &o.y})

@@ -53,3 +53,16 @@ def test_check_with_the_seed_gains(ejtune, seed_arm):
     assert c.alpha == pytest.approx(339.4365, abs=1e-3)
     assert d["conditions"]["a"]["rhs"] == pytest.approx(35 * c.alpha)
     assert d["conditions"]["a"]["lhs"] == pytest.approx(13500)
+
+
+def test_options_problems_name_their_keyword(ejtune, seed_arm):
+    gains = dict(kp=600, kd=200, beta=0.47)
+    with pytest.raises(ejtune.InputError) as caught:
+        ejtune.check(seed_arm, **gains, reduction=2, alpha=300)
+    assert caught.value.field == "reduction" and "between 0 and 1" in str(caught.value)
+    with pytest.raises(ejtune.InputError) as caught:
+        ejtune.region(seed_arm, **gains, x="beta:0.1:1", y="beta:0.2:0.5", q0=[0, 0, 0], qd=[0, 0, 0])
+    assert caught.value.field == "y" and "must differ" in str(caught.value)
+    with pytest.raises(ejtune.InputError) as caught:
+        ejtune.alpha(seed_arm, max_seconds=-1)
+    assert caught.value.field == "max_seconds"

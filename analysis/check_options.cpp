@@ -1,0 +1,25 @@
+// CheckOptions::problem: the rules the command line's check flags are checked by.
+#include <cmath>
+
+#include "analysis/check.hpp"
+
+namespace ejtune {
+
+std::optional<OptionProblem> CheckOptions::problem() const {
+  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (alpha && !positive(*alpha)) return OptionProblem{"alpha", "alpha", "must be a positive finite number"};
+  if (conditions.gamma && !std::isfinite(*conditions.gamma))
+    return OptionProblem{"conditions.gamma", "gamma", "must be a finite number"};
+  if (!positive(static_map.tolerance))
+    return OptionProblem{"static_map.tolerance", "tol", "must be a positive finite number"};
+  if (static_map.max_iterations < 1)
+    return OptionProblem{"static_map.max_iterations", "iterations", "must be a whole number ≥ 1"};
+  if (!(conditions.reduction > 0.0 && conditions.reduction < 1.0))
+    return OptionProblem{"conditions.reduction", "reduction", "must be between 0 and 1"};
+  if (global.samples < 1) return OptionProblem{"global.samples", "samples", "must be a whole number ≥ 1"};
+  // alpha_options are not checked here: check shares --samples with the global gain (up to 1e9),
+  // and computeAlpha takes what it is given.
+  return std::nullopt;
+}
+
+}  // namespace ejtune
