@@ -78,7 +78,8 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
 
   if (sampling) {
     const SamplingOutcome s = sampleAlpha(objective, domain, options.samples, options.seed, options.sampler,
-                                          std::max(options.polish_starts, 1), options.max_seconds, options.progress);
+                                          std::max(options.polish_starts, 1), options.max_seconds, options.progress,
+                                          options.cancel);
     best = s.best;
     starts = s.leaders;
     if (static_cast<int>(starts.size()) > options.polish_starts) starts.resize(std::max(options.polish_starts, 0));
@@ -88,7 +89,7 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
     result.details["sampling"]["seed"] = options.seed;
     result.details["sampling"]["seconds"] = s.seconds;
   }
-  if (optimization) {
+  if (optimization && !(options.cancel != nullptr && options.cancel->load())) {
     const OptimizationOutcome o = optimizeAlpha(objective, domain, starts, globalEvaluations(domain.dof()));
     if (o.best.value > best.value) best = o.best;
     result.details["optimization"] = pointJson(o.best);
@@ -111,6 +112,7 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
       budget.max_boxes = options.max_boxes;
       budget.max_seconds = std::max(0.0, options.max_seconds - elapsed());
       budget.progress = options.progress;
+      budget.cancel = options.cancel;
       const CertifiedOutcome c = certifyAlpha(objective, domain, *bound, best, budget);
       best = c.best;
       result.upper = c.upper;

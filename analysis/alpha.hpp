@@ -46,6 +46,9 @@ struct AlphaOptions {
   /// An arm with an uncertain payload or link masses: α is the sup over q and those parameters
   /// (alpha_uncertain.hpp). false: the nominal arm only.
   bool over_uncertainty = true;
+  /// Set to stop early (Ctrl-C): sampling and the branch and bound end at their next check with
+  /// the bracket reached (stop_reason "interrupted"), the optimization is skipped.
+  const std::atomic<bool>* cancel = nullptr;
 
   /// The first option out of its domain (alpha_options.cpp), named with its flag.
   std::optional<OptionProblem> problem() const;

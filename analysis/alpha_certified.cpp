@@ -187,6 +187,10 @@ CertifiedOutcome certifyAlpha(const AlphaObjective& objective, const AlphaDomain
         out.stop_reason = "budget (time)";
         break;
       }
+      if (budget.cancel != nullptr && budget.cancel->load()) {
+        out.stop_reason = "interrupted";
+        break;
+      }
       if (budget.progress && t >= next_report) {
         std::fprintf(stderr, "alpha: certified: %.0f s, %ld boxes (%ld open), [%.10g, %.10g], gap %.2e\n",
                      t, out.boxes, open.size(), out.best.value, out.upper,

@@ -6,6 +6,8 @@
 // upper − lower ≤ relative_gap · lower ("gap reached"), or at the box or time budget ("budget").
 #pragma once
 
+#include <atomic>
+
 #include <memory>
 #include <string>
 
@@ -53,6 +55,7 @@ struct CertifiedBudget {
   long max_boxes = 2'000'000;
   double max_seconds = 60.0;
   bool progress = false;
+  const std::atomic<bool>* cancel = nullptr;  ///< set: stop at the next check ("interrupted")
 };
 
 /// Branch and bound from `start` (a known lower bound, may be empty: value 0).

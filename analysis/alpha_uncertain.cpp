@@ -125,6 +125,7 @@ AlphaResult computeAlphaOverUncertainty(const Arm& arm, const AlphaOptions& opti
     budget.max_boxes = options.max_boxes;
     budget.max_seconds = share;
     budget.progress = options.progress;
+    budget.cancel = options.cancel;
     const CertifiedOutcome c = certifyAlpha(objective, domain, *bounds[v], best, budget);
     evaluations += c.evaluations + c.boxes;
     o.upper = c.upper;

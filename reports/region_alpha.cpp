@@ -2,9 +2,10 @@
 
 namespace ejtune {
 
-ConditionAlpha regionAlpha(const Arm& arm) {
+ConditionAlpha regionAlpha(const Arm& arm, const std::atomic<bool>* cancel) {
   AlphaOptions options;
   options.max_seconds = 30.0;
+  options.cancel = cancel;
   return conditionAlpha(computeAlpha(arm, options));
 }
 

@@ -7,6 +7,6 @@
 
 namespace ejtune {
 
-ConditionAlpha regionAlpha(const Arm& arm);
+ConditionAlpha regionAlpha(const Arm& arm, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace ejtune

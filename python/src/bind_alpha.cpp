@@ -68,8 +68,11 @@ void bindArmAndAlpha(py::module_& m) {
         kw.raise(o.problem());
         if (o.box_bound == AlphaOptions::BoxBound::planar_structure && !arm.planar())
           kw.fail("bound", "planar needs a planar arm");
-        // computeAlpha stops at max_seconds (default 8 s): Ctrl-C is heard by then.
-        return runInterruptible([&](const std::atomic<bool>*) { return computeAlpha(arm, o); });
+        return runInterruptible([&](const std::atomic<bool>* cancel) {
+          AlphaOptions with_cancel = o;
+          with_cancel.cancel = cancel;
+          return computeAlpha(arm, with_cancel);
+        });
       },
       py::arg("arm"),
       "α bracket over the joint domain (SPEC §3). Keywords as `ejtune alpha`: method, samples, seed, sampler, "

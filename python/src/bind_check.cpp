@@ -42,7 +42,12 @@ void bindCheck(py::module_& m) {
         o.alpha_options.progress = kw.flag("progress", false);
         kw.finish();
         kw.raise(o.problem());
-        return runInterruptible([&](const std::atomic<bool>*) { return runCheck(arm, set.gains, o); });
+        // α stops at Ctrl-C; the global gain's search runs to its end (seconds).
+        return runInterruptible([&](const std::atomic<bool>* cancel) {
+          CheckOptions with_cancel = o;
+          with_cancel.alpha_options.cancel = cancel;
+          return runCheck(arm, set.gains, with_cancel);
+        });
       },
       py::arg("arm"),
       "The sufficient conditions (SPEC §4). Keywords as `ejtune check`: kp, kd, beta (or gains=FILE), gamma, "

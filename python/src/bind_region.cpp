@@ -73,7 +73,7 @@ void bindRegion(py::module_& m) {
         const ElasticJointPlant check_model(base.arm, base.model);  // the complete model needs a planar arm
 
         return runInterruptible([&](const std::atomic<bool>* cancel) {
-          const ConditionAlpha alpha = given_alpha ? givenAlpha(*given_alpha) : regionAlpha(base.arm);
+          const ConditionAlpha alpha = given_alpha ? givenAlpha(*given_alpha) : regionAlpha(base.arm, cancel);
           RegionOptions run = o;
           run.theory = [a = alpha.value](const RegionSetting& s) { return theoryVerdict(s, a); };
           run.static_map = [&base](const RegionSetting& s) { return staticVerdict(base, s); };

@@ -53,3 +53,30 @@ def test_other_threads_run_during_a_simulation(ejtune, seed_arm):
     stop.set()
     t.join()
     assert len(ticks) > 5
+
+
+ALPHA_PROGRAM = """
+import sys, time
+import ejtune
+arm = ejtune.load_arm(sys.argv[1])
+print("start", flush=True)
+started = time.monotonic()
+try:
+    # the iiwa's certified bracket to a gap of 1e-12 with a minute's budget: the whole minute
+    ejtune.alpha(arm, rtol=1e-12, max_seconds=60, max_boxes=1e12)
+    print("finished after %.2f s" % (time.monotonic() - started))
+except KeyboardInterrupt:
+    print("interrupted after %.2f s" % (time.monotonic() - started), flush=True)
+"""
+
+
+def test_ctrl_c_interrupts_alpha():
+    p = subprocess.Popen([sys.executable, "-c", ALPHA_PROGRAM, str(SOURCE / "arms" / "iiwa7.yaml")],
+                         stdout=subprocess.PIPE, text=True, env=os.environ.copy())
+    assert p.stdout.readline().strip() == "start"
+    time.sleep(2.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=70)
+    assert out.startswith("interrupted"), out
+    assert time.monotonic() - sent < 5.0
