@@ -1,6 +1,8 @@
 // computeAlpha: the methods in turn (SPEC §3), and how the bracket prints itself (SPEC §8).
 #include "analysis/alpha.hpp"
 
+#include "model/text_format.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -28,14 +30,6 @@ nlohmann::json pointJson(const AlphaPoint& p) {
 
 // DIRECT-L's share: enough to see every hill of a 6-link arm, small next to the samples.
 long globalEvaluations(int n) { return std::min<long>(5000, 100L * n * n); }
-
-std::string vectorText(const Eigen::VectorXd& v) {
-  std::ostringstream s;
-  s << "[";
-  for (int i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
-  s << "]";
-  return s.str();
-}
 
 }  // namespace
 
@@ -84,7 +78,8 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
 
   if (sampling) {
     const SamplingOutcome s = sampleAlpha(objective, domain, options.samples, options.seed, options.sampler,
-                                          std::max(options.polish_starts, 1), options.max_seconds, options.progress);
+                                          std::max(options.polish_starts, 1), options.max_seconds, options.progress,
+                                          options.cancel);
     best = s.best;
     starts = s.leaders;
     if (static_cast<int>(starts.size()) > options.polish_starts) starts.resize(std::max(options.polish_starts, 0));
@@ -94,7 +89,7 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
     result.details["sampling"]["seed"] = options.seed;
     result.details["sampling"]["seconds"] = s.seconds;
   }
-  if (optimization) {
+  if (optimization && !(options.cancel != nullptr && options.cancel->load())) {
     const OptimizationOutcome o = optimizeAlpha(objective, domain, starts, globalEvaluations(domain.dof()));
     if (o.best.value > best.value) best = o.best;
     result.details["optimization"] = pointJson(o.best);
@@ -117,6 +112,7 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
       budget.max_boxes = options.max_boxes;
       budget.max_seconds = std::max(0.0, options.max_seconds - elapsed());
       budget.progress = options.progress;
+      budget.cancel = options.cancel;
       const CertifiedOutcome c = certifyAlpha(objective, domain, *bound, best, budget);
       best = c.best;
       result.upper = c.upper;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "analysis/alpha.hpp"
+#include "analysis/condition_alpha.hpp"
 #include "cli/common.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
@@ -19,6 +20,7 @@
 #include "reports/region_horizon.hpp"
 #include "reports/region_journal.hpp"
 #include "reports/region_output.hpp"
+#include "reports/region_alpha.hpp"
 #include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
 
@@ -137,9 +139,9 @@ int run(const RegionFlags& f) {
   RegionOptions options;
   options.x = parseRegionAxis(f.x, "--x");
   options.y = parseRegionAxis(f.y, "--y");
-  if (options.x.name == options.y.name) throw InputError("--y", 0, "--y", "must differ from --x (" + options.x.key() + ")");
-  if (f.resolution < 3 || f.resolution > 1000) throw InputError("--resolution", 0, "--resolution", "must be in [3, 1000]");
-  if (f.coarse < 2 || f.coarse > f.resolution) throw InputError("--coarse", 0, "--coarse", "must be in [2, --resolution]");
+  options.resolution = f.resolution;
+  options.coarse = f.coarse;
+  if (const auto problem = options.problem()) throw flagError(*problem);  // RegionOptions' rules
   if (f.threads < 0) throw InputError("--threads", 0, "--threads", "must be positive");
   // The horizon must let a point converge in SPEC §2's sense with the longest period of the plane.
   UpdateTrigger longest = base.set.trigger;
@@ -151,8 +153,6 @@ int run(const RegionFlags& f) {
     warnings.push_back(*w);
     std::cerr << "region: warning: " << *w << "\n";
   }
-  options.resolution = f.resolution;
-  options.coarse = f.coarse;
   options.threads = static_cast<int>(
       clampThreads(f.threads > 0 ? static_cast<unsigned>(f.threads) : threadsPerRank(), "--threads"));
   options.simulated = !f.no_simulation;
@@ -173,34 +173,20 @@ int run(const RegionFlags& f) {
   // the bracket, else the best lower bound (said so).
   // With an uncertainty, α is the sup over the set as well (certified the same way); on a
   // payload axis it changes along the axis, so each payload range gets its own, computed once.
-  double alpha = 0.0;
-  std::string alpha_source;
+  const ConditionAlpha used = f.alpha.empty() ? regionAlpha(base.arm) : givenAlpha(parseAlphaFlag(f.alpha));
+  const double alpha = used.value;
   const bool payload_axis = options.x.name == RegionAxisName::payload || options.y.name == RegionAxisName::payload;
-  auto alphaOf = [](const Arm& arm, std::string* source) {
-    AlphaOptions ao;
-    ao.max_seconds = 30.0;
-    const AlphaResult a = computeAlpha(arm, ao);
-    if (source)
-      *source = a.certified ? "certified upper bound (method " + a.method + ")"
-                            : "lower bound, not certified (" + a.stop_reason + "; method " + a.method + ")";
-    return a.certified && std::isfinite(a.upper) ? a.upper : a.lower;
-  };
-  if (!f.alpha.empty()) {
-    alpha = parseAlphaFlag(f.alpha);
-    alpha_source = "given";
-  } else {
-    alpha = alphaOf(base.arm, &alpha_source);
-    if (payload_axis) alpha_source += "; per point along the payload axis (the value is the base point's)";
-  }
+  const bool per_point = payload_axis && !used.given;
+  const std::string alpha_source =
+      used.source + (per_point ? "; per point along the payload axis (the value is the base point's)" : "");
   auto alpha_lock = std::make_shared<std::mutex>();
   auto alpha_by_payload = std::make_shared<std::map<std::pair<double, double>, double>>();
-  const bool per_point = payload_axis && f.alpha.empty();
   options.theory = [=, &base](const RegionSetting& s) {
     if (!per_point) return theoryVerdict(s, alpha);
     const std::pair<double, double> key{s.uncertainty.payload->mass_lower, s.uncertainty.payload->mass_upper};
     std::lock_guard guard(*alpha_lock);
     auto hit = alpha_by_payload->find(key);
-    if (hit == alpha_by_payload->end()) hit = alpha_by_payload->emplace(key, alphaOf(pointArm(base, s), nullptr)).first;
+    if (hit == alpha_by_payload->end()) hit = alpha_by_payload->emplace(key, regionAlpha(pointArm(base, s)).value).first;
     return theoryVerdict(s, hit->second);
   };
   options.static_map = [&base](const RegionSetting& s) { return staticVerdict(base, s); };

@@ -56,6 +56,11 @@ struct RegionOptions {
   /// Where the points run: the ranks of an MPI run and their threads (then on_sample and progress
   /// are called on rank 0 alone). Empty: `threads` threads of this process.
   TaskExecutor* executor = nullptr;
+
+  /// The first option out of its domain (region_options.cpp), named with its flag.
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("RegionOptions", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "RegionOptions"); }
 };
 
 /// A sample as bytes and back, losslessly (MessagePack of toJson), to cross between ranks.

@@ -115,8 +115,10 @@ VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& se
         return o;
       },
       scenarioOutcomeCodec(),
-      [&](std::size_t, const ScenarioOutcome& o) {
-        if (options.progress) std::cerr << "verify: " << o.briefReport() << "\n";
+      [&](std::size_t, const ScenarioOutcome& o) {  // serialized, on rank 0
+        if (!options.progress) return;
+        if (options.on_progress) options.on_progress(o.briefReport());
+        else std::cerr << "verify: " << o.briefReport() << "\n";
       });
   for (auto& o : outcomes) result.outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -3,11 +3,13 @@
 // peak torques and deflections.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "model/option_problem.hpp"
 #include "tuner/scenario_run.hpp"
 #include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
@@ -17,6 +19,13 @@ namespace ejtune {
 struct VerificationOptions {
   RunSettings run;       ///< tolerance, torque limit, horizons, integrator
   bool progress = false; ///< one line per scenario on stderr
+  /// With progress: where the lines go instead of stderr (called serialized, from pool threads).
+  std::function<void(const std::string&)> on_progress;
+
+  /// The first option out of its domain, named with its flag (tolerance, horizon, limits).
+  std::optional<OptionProblem> problem() const;
+  /// Throws InputError("VerificationOptions", 0, member, message) for problem().
+  void validate() const { throwIfProblem(problem(), "VerificationOptions"); }
 };
 
 /// Counts and times over a group of scenario outcomes.
