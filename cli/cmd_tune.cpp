@@ -10,6 +10,8 @@
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
 #include "reports/interrupt.hpp"
+#include "tuner/run_request.hpp"
+#include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
 #include "tuner/tuner.hpp"
 
@@ -138,6 +140,21 @@ int run(const TuneFlags& f) {
                            std::to_string(verification_runs) + " verification runs; at most " +
                            std::to_string(kMaxRobustVerificationRuns) + " (use verify --plants for larger sets)");
   }
+  // Under mpirun rank 0 tunes and the other ranks serve its simulations (tuner/case_runner.hpp):
+  // they build the same plants and run the batches rank 0 sends; rank 0 alone writes and prints.
+  // Tuning cannot run in step on every rank: its CPU and wall-clock budgets decide differently.
+  ThreadPool pool(options.threads > 0 ? options.threads : threadsPerRank());
+  TaskExecutor executor(pool);
+  const TunePlantList plants = tunePlantList(arm, options.model, options.robust);
+  if (!executor.root()) {
+    serveRunRequests(executor, plants.all(), &installInterruptFlag());
+    return kSuccess;
+  }
+  if (executor.ranks() > 1) {
+    options.executor = &executor;
+    options.plants = &plants;
+    if (options.threads == 0) options.threads = threadsPerRank();
+  }
   const std::string out = prepareOutDir(f.output);
 
   // Ctrl-C: the stage running ends at its next check (a simulation step, a stage-2 candidate),
@@ -145,8 +162,10 @@ int run(const TuneFlags& f) {
   // marked "interrupted" in tune.json; exit 130. A second Ctrl-C ends the process at once.
   options.cancel = &installInterruptFlag();
   const TuneResult result = tune(arm, scenarios, held_out, options);
+  executor.endServing();
   restoreInterrupt();  // writing the result is not cut short
   nlohmann::json json = result.toJson();
+  json[kRanksKey] = executor.ranks();
   if (!result.interrupted.empty()) return interrupted(f, result, json, scenarios, out);
   emit(f.output, json, result.fullReport());
   if (!result.feasible) throw NoSolution(result.reason);

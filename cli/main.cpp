@@ -40,7 +40,9 @@ ErrorReport fromInputError(const ejtune::InputError& e) {
 
 // Under mpirun every rank runs the command (SPMD); those that do not share their work with a task
 // executor run only on rank 0.
-bool sharesWork(const std::string& subcommand) { return subcommand == "region" || subcommand == "verify"; }
+bool sharesWork(const std::string& subcommand) {
+  return subcommand == "region" || subcommand == "verify" || subcommand == "tune";
+}
 
 // The command line, parsed and run. `failure` gets an error the other ranks of an MPI run may not
 // share: on rank 0 any error (the others may be waiting for its next batch, e.g. after a journal

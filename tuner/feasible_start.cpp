@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "analysis/simulator.hpp"
 
@@ -33,12 +34,12 @@ Candidate rung(const Candidate& c, int k, const SearchBounds& bounds) {
 }  // namespace
 
 StretchedStart stretchToLimits(const TuningCases& cases, const Candidate& candidate, const SearchBounds& bounds, const RunSettings& run,
-                               ThreadPool& pool) {
+                               const CaseRunner& runner) {
   std::vector<Candidate> ladder;
   for (int k = 0; k < kRungs; ++k) ladder.push_back(rung(candidate, k, bounds));
   const std::size_t m = cases.size();
-  std::vector<double> excess(ladder.size() * m);
-  pool.parallelFor(excess.size(), [&](std::size_t k) {
+  std::vector<CaseJob> jobs;
+  for (std::size_t k = 0; k < ladder.size() * m; ++k) {
     const Candidate& c = ladder[k / m];
     const Scenario& scenario = cases.scenario(k % m);
     // Peaks only: a run needs its first two iterations, the first stretched to its move
@@ -53,10 +54,15 @@ StretchedStart stretchToLimits(const TuningCases& cases, const Candidate& candid
         std::min(run.max_horizon, 2.0 * c.trigger.period + (first_move - c.ramp) + settleWindow(c.trigger, true));
     settings.stop_on_limit = true;
     settings.stop_when_converged = true;
-    const ScenarioOutcome o = runScenario(cases.plant(k % m), loopGains(c), scenario, settings);
-    // A run that blew up is as far from fitting as can be.
-    excess[k] = o.diverged ? std::numeric_limits<double>::infinity() : std::max(0.0, o.limit_excess);
-  });
+    jobs.push_back({&cases.plant(k % m), loopGains(c), scenario, settings});
+  }
+  std::vector<double> excess(jobs.size());
+  const auto outcomes = runner.run(jobs);
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    // A run that blew up (or did not run) is as far from fitting as can be.
+    excess[k] = !outcomes[k] || outcomes[k]->diverged ? std::numeric_limits<double>::infinity()
+                                                      : std::max(0.0, outcomes[k]->limit_excess);
+  }
   StretchedStart best;
   best.excess = std::numeric_limits<double>::infinity();
   for (int k = 0; k < kRungs; ++k) {

@@ -12,7 +12,7 @@
 
 #include "tuner/scenario_run.hpp"
 #include "tuner/search_space.hpp"
-#include "tuner/thread_pool.hpp"
+#include "tuner/case_runner.hpp"
 #include "tuner/tuning_cases.hpp"
 
 namespace ejtune {
@@ -28,6 +28,6 @@ struct StretchedStart {
 /// integrator settings. Each rung runs for two of its iterations past its longest first move
 /// (capped by run.max_horizon): the peaks of a move come in its own iteration.
 StretchedStart stretchToLimits(const TuningCases& cases, const Candidate& candidate, const SearchBounds& bounds, const RunSettings& run,
-                               ThreadPool& pool);
+                               const CaseRunner& runner);
 
 }  // namespace ejtune

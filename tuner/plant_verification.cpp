@@ -72,12 +72,9 @@ PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet
         if (options.progress) std::cerr << "verify: " << plants[k / S].name << ": " << t.outcome.briefReport() << "\n";
       });
 
-  PlantVerification result;
-  double worst = 0.0;
-  bool all = true;
+  std::vector<PlantOutcome> outcomes;
   for (std::size_t i = 0; i < plants.size(); ++i) {
-    const NamedPlant& p = plants[i];
-    PlantOutcome outcome{p, {}};
+    PlantOutcome outcome{plants[i], {}};
     outcome.verification.limits = options.run.limits;
     outcome.verification.tolerance = options.run.tolerance;
     for (std::size_t s = 0; s < S; ++s) {
@@ -85,21 +82,31 @@ PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet
       outcome.verification.outcomes.push_back(run ? run->outcome : ScenarioOutcome{});
       if (run) outcome.verification.seconds += run->seconds;
     }
+    outcomes.push_back(std::move(outcome));
+  }
+  return summarizePlants(std::move(outcomes));
+}
+
+PlantVerification summarizePlants(std::vector<PlantOutcome> outcomes) {
+  PlantVerification result;
+  double worst = 0.0;
+  bool all = true;
+  for (PlantOutcome& outcome : outcomes) {
     const VerificationSummary s = outcome.verification.all();
     if (s.allConverged()) {
       ++result.converged_plants;
       if (all && *s.worst_time > worst) {
         worst = *s.worst_time;
-        result.worst_plant = p.name;
+        result.worst_plant = outcome.plant.name;
       }
     } else if (all) {
       all = false;
-      result.worst_plant = p.name;  // the first plant that fails is the worst case
+      result.worst_plant = outcome.plant.name;  // the first plant that fails is the worst case
     }
     if (s.allWithinLimits()) ++result.within_limits_plants;
     result.plants.push_back(std::move(outcome));
   }
-  if (all && !plants.empty()) result.worst_time = worst;
+  if (all && !result.plants.empty()) result.worst_time = worst;
   return result;
 }
 

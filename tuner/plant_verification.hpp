@@ -43,6 +43,9 @@ struct PlantVerification {
   std::string table() const;
 };
 
+/// The plant set's verdict from each plant's verification: counts, the worst t_c and where.
+PlantVerification summarizePlants(std::vector<PlantOutcome> outcomes);
+
 /// Runs verifyGains on each plant of `plants`, the `held_out` scenarios marked as such.
 PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet& set,
                                  const std::vector<Scenario>& scenarios, const std::vector<NamedPlant>& plants,

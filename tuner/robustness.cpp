@@ -19,6 +19,26 @@ TuningPlants tuningPlants(const Arm& arm, DriveModel model, int count, std::uint
   return t;
 }
 
+std::vector<const ElasticJointPlant*> TunePlantList::all() const {
+  std::vector<const ElasticJointPlant*> list{nominal.get()};
+  for (const TuningPlants* set : {&tuning, &probe, &verification})
+    for (const auto& p : set->plants) list.push_back(p.get());
+  return list;
+}
+
+TunePlantList tunePlantList(const Arm& arm, DriveModel model, const RobustOptions& options) {
+  TunePlantList list;
+  list.nominal = std::make_unique<ElasticJointPlant>(arm, model);
+  if (arm.uncertainty.empty()) return list;
+  list.tuning = tuningPlants(arm, model, options.tuning_plants, options.plant_seed);
+  list.probe = tuningPlants(arm, model, 2 + std::max(0, options.probe_plants), options.plant_seed + 2);
+  // The probe's corners are the tuning set's: only its random plants are probed.
+  list.probe.named.erase(list.probe.named.begin(), list.probe.named.begin() + std::min<std::size_t>(2, list.probe.named.size()));
+  list.probe.plants.erase(list.probe.plants.begin(), list.probe.plants.begin() + std::min<std::size_t>(2, list.probe.plants.size()));
+  list.verification = tuningPlants(arm, model, options.verification_plants, options.plant_seed + 1);
+  return list;
+}
+
 namespace {
 
 nlohmann::json optionalNumber(const std::optional<double>& x) { return x ? nlohmann::json(*x) : nlohmann::json(); }

@@ -49,6 +49,17 @@ struct TuningPlants {
 /// The first `count` plants of the set of `seed` (plantSet), built for `model`.
 TuningPlants tuningPlants(const Arm& arm, DriveModel model, int count, std::uint64_t seed);
 
+/// Every plant `tune` simulates on, in an order any process builds alike from the same arm and
+/// options: the nominal plant, then (an uncertain arm) the tuning plants, the probe plants (the
+/// random ones of seed + 2) and the verification plants (seed + 1). Under mpirun the ranks that
+/// serve tune's runs hold the same list (case_runner.hpp).
+struct TunePlantList {
+  std::unique_ptr<ElasticJointPlant> nominal;
+  TuningPlants tuning, probe, verification;
+  std::vector<const ElasticJointPlant*> all() const;
+};
+TunePlantList tunePlantList(const Arm& arm, DriveModel model, const RobustOptions& options);
+
 /// Where the nominal optimum stands beside the robust one.
 struct NominalComparison {
   GainSet gains;                           ///< what `tune` gives on the arm without its uncertainty

@@ -110,7 +110,7 @@ struct Driver {
   const Stage2Options& options;
   const Encoding& encoding;
   const Candidate& defaults;
-  ThreadPool& pool;
+  const CaseRunner& runner;
   Clock::time_point deadline;
   double cpu_deadline;
   std::mutex& progress_mutex;
@@ -141,7 +141,7 @@ struct Driver {
     RunSettings run = options.run;
     if (std::isfinite(best) && best_score.converged && best_score.within_limit)
       run.converge_by = best + settleWindow(c.trigger, true);
-    const Stage2Score s = scoreCandidate(cases, c, run, horizon(c), false, pool);
+    const Stage2Score s = scoreCandidate(cases, c, run, horizon(c), false, runner);
     if (s.value < best) {
       best = s.value;
       best_z.assign(z, z + encoding.size());
@@ -234,20 +234,22 @@ Stage2Score scoreOutcomes(const std::vector<ScenarioOutcome>& outcomes, const Ca
 }  // namespace
 
 std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::vector<Candidate>& candidates, const RunSettings& run,
-                                         double horizon, ThreadPool& pool, double cpu_deadline) {
+                                         double horizon, const CaseRunner& runner, double cpu_deadline) {
   RunSettings settings = run;
   settings.adaptive = false;
   settings.min_horizon = settings.max_horizon = horizon;
   const std::size_t m = cases.size();
-  std::vector<ScenarioOutcome> outcomes(candidates.size() * m);
-  std::vector<char> skipped(outcomes.size(), 0);
-  pool.parallelFor(outcomes.size(), [&](std::size_t k) {
-    if (processCpuSeconds() > cpu_deadline) {
-      skipped[k] = 1;
-      return;
-    }
-    outcomes[k] = runScenario(cases.plant(k % m), loopGains(candidates[k / m]), cases.scenario(k % m), settings);
-  });
+  std::vector<CaseJob> jobs;
+  jobs.reserve(candidates.size() * m);
+  for (const Candidate& c : candidates) {
+    const GainSet set = loopGains(c);
+    for (std::size_t k = 0; k < m; ++k) jobs.push_back({&cases.plant(k), set, cases.scenario(k), settings});
+  }
+  const std::vector<std::optional<ScenarioOutcome>> ran =
+      runner.run(jobs, [cpu_deadline] { return processCpuSeconds() > cpu_deadline; });
+  std::vector<ScenarioOutcome> outcomes(ran.size());
+  std::vector<char> skipped(ran.size(), 0);
+  for (std::size_t k = 0; k < ran.size(); ++k) ran[k] ? void(outcomes[k] = *ran[k]) : void(skipped[k] = 1);
   std::vector<Stage2Score> scores;
   for (std::size_t c = 0; c < candidates.size(); ++c) {
     if (std::any_of(skipped.begin() + c * m, skipped.begin() + (c + 1) * m, [](char s) { return s != 0; })) {
@@ -263,14 +265,14 @@ std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::ve
 }
 
 Stage2Score scoreCandidate(const TuningCases& cases, const Candidate& candidate, const RunSettings& run,
-                           double horizon, bool adaptive, ThreadPool& pool) {
-  if (!adaptive) return scoreCandidates(cases, {candidate}, run, horizon, pool).front();
+                           double horizon, bool adaptive, const CaseRunner& runner) {
+  if (!adaptive) return scoreCandidates(cases, {candidate}, run, horizon, runner).front();
   RunSettings settings = run;
   settings.min_horizon = std::min(run.min_horizon, horizon);
-  std::vector<ScenarioOutcome> outcomes(cases.size());
-  pool.parallelFor(cases.size(), [&](std::size_t k) {
-    outcomes[k] = runScenario(cases.plant(k), loopGains(candidate), cases.scenario(k), settings);
-  });
+  std::vector<CaseJob> jobs;
+  for (std::size_t k = 0; k < cases.size(); ++k) jobs.push_back({&cases.plant(k), loopGains(candidate), cases.scenario(k), settings});
+  std::vector<ScenarioOutcome> outcomes;
+  for (auto& o : runner.run(jobs)) outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
   return scoreOutcomes(outcomes, candidate, run);
 }
 
@@ -365,7 +367,7 @@ struct ScanResult {
 // budget; past it no run starts, and the candidates not finished are dropped (a row of long,
 // torque-limited runs could otherwise eat the drivers' share too).
 ScanResult runScan(const TuningCases& cases, const ScanGrid& g,
-                   const Stage2Options& options, double horizon, ThreadPool& pool) {
+                   const Stage2Options& options, double horizon, const CaseRunner& runner) {
   ScanResult scan;
   const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
   RunSettings scan_run = options.run;
@@ -378,7 +380,7 @@ ScanResult runScan(const TuningCases& cases, const ScanGrid& g,
     // Row 0 (the starts) always runs whole; a later row stops at the deadline, the candidates
     // it did not finish are dropped.
     const std::vector<Stage2Score> scores =
-        scoreCandidates(cases, g.rows[r], scan_run, horizon, pool, r == 0 ? kInf : scan_cpu_deadline);
+        scoreCandidates(cases, g.rows[r], scan_run, horizon, runner, r == 0 ? kInf : scan_cpu_deadline);
     for (std::size_t k = 0; k < scores.size() && (complete = scores[k].complete); ++k) {
       scan.scores.push_back(scores[k]);
       scan.grid.push_back(g.rows[r][k]);
@@ -408,7 +410,8 @@ std::vector<std::size_t> basinStarts(const ScanResult& scan, const std::vector<s
 
 }  // namespace
 
-Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidate, const Stage2Options& options, ThreadPool& pool) {
+Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidate, const Stage2Options& options,
+                       const CaseRunner& runner) {
   const auto t0 = Clock::now();
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_seconds));
   const double cpu_deadline = processCpuSeconds() + options.max_cpu_seconds;
@@ -424,7 +427,7 @@ Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidat
   const double scan_horizon =
       std::clamp(2.5 * options.predicted_time + longest_window, std::min(15.0, options.run.max_horizon),
                  options.run.max_horizon);
-  const ScanResult scan = runScan(cases, grid_rows, options, scan_horizon, pool);
+  const ScanResult scan = runScan(cases, grid_rows, options, scan_horizon, runner);
   const std::vector<Candidate>& grid = scan.grid;
   const std::vector<Stage2Score>& scanned = scan.scores;
   result.scanned = static_cast<long>(grid.size());
@@ -467,7 +470,7 @@ Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidat
   // Step 3: the two drivers, side by side.
   std::mutex progress_mutex;
   auto make = [&](const char* name, std::size_t from) {
-    Driver d{cases, options, encoding, grid[from], pool, deadline, cpu_deadline, progress_mutex, {}, kInf, {}, {}, 0};
+    Driver d{cases, options, encoding, grid[from], runner, deadline, cpu_deadline, progress_mutex, {}, kInf, {}, {}, 0};
     d.report.algorithm = name;
     d.best = scanned[from].value;
     d.best_z = encoding.encode(grid[from]);

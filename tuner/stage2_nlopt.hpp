@@ -28,7 +28,7 @@
 
 #include "tuner/scenario_run.hpp"
 #include "tuner/search_space.hpp"
-#include "tuner/thread_pool.hpp"
+#include "tuner/case_runner.hpp"
 #include "tuner/tuning_cases.hpp"
 
 namespace ejtune {
@@ -90,13 +90,14 @@ struct Stage2Result {
 /// case) run one pool task. A run not started by `cpu_deadline` (process CPU seconds) is skipped and its
 /// candidate's score is incomplete.
 std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::vector<Candidate>& candidates, const RunSettings& run,
-                                         double horizon, ThreadPool& pool,
+                                         double horizon, const CaseRunner& runner,
                                          double cpu_deadline = std::numeric_limits<double>::infinity());
 
 /// Scores one candidate on the cases (fixed horizon, or adaptive up to run.max_horizon).
 Stage2Score scoreCandidate(const TuningCases& cases, const Candidate& candidate, const RunSettings& run, double horizon,
-                           bool adaptive, ThreadPool& pool);
+                           bool adaptive, const CaseRunner& runner);
 
-Stage2Result runStage2(const TuningCases& cases, const Candidate& start, const Stage2Options& options, ThreadPool& pool);
+Stage2Result runStage2(const TuningCases& cases, const Candidate& start, const Stage2Options& options,
+                       const CaseRunner& runner);
 
 }  // namespace ejtune

@@ -263,12 +263,13 @@ Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const Sear
 // the originals: the scan varies T and S over the same gains anyway, and a start that breaks a
 // limit at its own T and S may still lead to the best basin (seed arm, medium K, torque limit
 // 1571, 439, 1047: 4.60 s from both, 5.34 s from the stretched start alone).
-void stretchStarts(const TuningCases& cases, const SearchBounds& bounds, const Candidate& start, Stage2Options& s2, ThreadPool& pool, const Say& say) {
+void stretchStarts(const TuningCases& cases, const SearchBounds& bounds, const Candidate& start, Stage2Options& s2,
+                   const CaseRunner& runner, const Say& say) {
   std::vector<Candidate> starts{start};
   starts.insert(starts.end(), s2.alternatives.begin(), s2.alternatives.end());
   const char* names[] = {"stage 1's start", "the textbook start"};
   for (std::size_t k = 0; k < starts.size(); ++k) {
-    const StretchedStart stretched = stretchToLimits(cases, starts[k], bounds, s2.run, pool);
+    const StretchedStart stretched = stretchToLimits(cases, starts[k], bounds, s2.run, runner);
     say(std::string("stage 2: ") + names[std::min<std::size_t>(k, 1)] + " stretched " + std::to_string(stretched.rung) +
         " times to fit the limits (" +
         (stretched.within ? "within them" : "still " + std::to_string(100.0 * stretched.excess) + " % above") + ")");
@@ -282,23 +283,23 @@ void stretchStarts(const TuningCases& cases, const SearchBounds& bounds, const C
 // larger set (a small scan, driver A alone). t_c is not monotone in the parameters (an extra
 // iteration), so the worst plant of the box is seldom a corner (seed arm, medium K: 2.75 kg with
 // nominal springs took 13.9 s where the corners took 10.0 s).
-void refineRobust(const Arm& arm, const std::vector<Scenario>& scenarios, const TuneOptions& options, Stage2Options s2,
-                  TuningPlants& plants, TuneResult& result, ThreadPool& pool, const Say& say) {
+void refineRobust(const std::vector<Scenario>& scenarios, const TuneOptions& options, Stage2Options s2,
+                  const TuningPlants& probe, TuningCases& cases, TuneResult& result, const CaseRunner& runner,
+                  const Say& say) {
   const RobustOptions& r = options.robust;
-  if (r.probe_plants <= 0 || r.refine_evaluations <= 0 || !result.stage2->score.converged) return;
-  TuningPlants probe = tuningPlants(arm, options.model, 2 + r.probe_plants, r.plant_seed + 2);
-  const std::size_t first = 2;  // the corners are tuned on already
+  if (probe.plants.empty() || r.refine_evaluations <= 0 || !result.stage2->score.converged) return;
+  const std::size_t first = 0;  // tunePlantList leaves the corners (tuned on already) out of the probe
   std::vector<const ElasticJointPlant*> probed;
   for (std::size_t k = first; k < probe.plants.size(); ++k) probed.push_back(probe.plants[k].get());
   const TuningCases probe_cases(probed, scenarios);
   RunSettings run = s2.run;
   run.adaptive = false;
   run.min_horizon = run.max_horizon;  // runs end once converged (stop_when_converged)
-  std::vector<ScenarioOutcome> outcomes(probe_cases.size());
   const GainSet loop = loopGains(result.stage2->best);
-  pool.parallelFor(outcomes.size(), [&](std::size_t k) {
-    outcomes[k] = runScenario(probe_cases.plant(k), loop, probe_cases.scenario(k), run);
-  });
+  std::vector<CaseJob> jobs;
+  for (std::size_t k = 0; k < probe_cases.size(); ++k) jobs.push_back({&probe_cases.plant(k), loop, probe_cases.scenario(k), run});
+  std::vector<ScenarioOutcome> outcomes;
+  for (auto& o : runner.run(jobs)) outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
   const std::size_t m = scenarios.size();
   double worst = -1.0;
   std::size_t worst_plant = 0;
@@ -314,10 +315,9 @@ void refineRobust(const Arm& arm, const std::vector<Scenario>& scenarios, const 
       (std::isfinite(worst) ? std::to_string(worst) + " s" : std::string("not converged")) + " on " +
       probe.named[first + worst_plant].name + " (tuned worst case " + std::to_string(tuned) + " s)");
   if (!(worst > tuned + kProbeMargin)) return;
-  plants.named.push_back(probe.named[first + worst_plant]);
-  plants.plants.push_back(std::move(probe.plants[first + worst_plant]));
-  result.robustness->added_plant = plants.named.back().name;
-  result.robustness->tuning_plants = plants.named;
+  cases.plants.push_back(probe.plants[first + worst_plant].get());
+  result.robustness->added_plant = probe.named[first + worst_plant].name;
+  result.robustness->tuning_plants.push_back(probe.named[first + worst_plant]);
   s2.evaluations = r.refine_evaluations;
   s2.global = false;
   s2.alternatives.clear();
@@ -326,7 +326,7 @@ void refineRobust(const Arm& arm, const std::vector<Scenario>& scenarios, const 
   s2.max_cpu_seconds = kRefineCpuShare * options.stage2_cpu_seconds;
   s2.predicted_time = std::isfinite(worst) ? worst : s2.predicted_time;
   const Stage2Result first_pass = *result.stage2;
-  result.stage2 = runStage2(plants.cases(scenarios), first_pass.best, s2, pool);
+  result.stage2 = runStage2(cases, first_pass.best, s2, runner);
   result.stage2->evaluations += first_pass.evaluations;
   result.stage2->seconds += first_pass.seconds;
   result.stage2->start_score = first_pass.start_score;
@@ -334,7 +334,7 @@ void refineRobust(const Arm& arm, const std::vector<Scenario>& scenarios, const 
   std::vector<Stage2Driver> drivers = first_pass.drivers;
   for (Stage2Driver d : result.stage2->drivers) d.algorithm = "refine " + d.algorithm, drivers.push_back(d);
   result.stage2->drivers = drivers;
-  say("robust refinement on " + std::to_string(plants.plants.size()) + " plants: worst simulated " +
+  say("robust refinement on " + std::to_string(cases.plants.size()) + " plants: worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged"));
 }
 
@@ -407,30 +407,58 @@ void judgeVerification(const TuneOptions& options, TuneResult& result) {
 
 namespace {
 
+// verifyGains through the runner: across ranks when tune's runs are served (case_runner.hpp).
+VerificationResult verifyWith(const CaseRunner& runner, const ElasticJointPlant& plant, const GainSet& set,
+                              const std::vector<Scenario>& tuning, const std::vector<Scenario>& held_out,
+                              const VerificationOptions& v) {
+  if (!runner.distributed()) return verifyGains(plant, set, tuning, held_out, v, runner.pool());
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<CaseJob> jobs;
+  for (const Scenario& s : tuning) jobs.push_back({&plant, set, s, v.run, false});
+  for (const Scenario& s : held_out) jobs.push_back({&plant, set, s, v.run, true});
+  VerificationResult result;
+  result.limits = v.run.limits;
+  result.tolerance = v.run.tolerance;
+  for (auto& o : runner.run(jobs)) result.outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
+  if (v.progress)
+    for (const ScenarioOutcome& o : result.outcomes)
+      v.on_progress ? v.on_progress(o.briefReport()) : void(std::cerr << "verify: " << o.briefReport() << "\n");
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+// verifyOnPlants on the list's verification plants, through the runner.
+PlantVerification verifyOnListPlants(const CaseRunner& runner, const TuningPlants& plants, const GainSet& set,
+                                     const std::vector<Scenario>& scenarios, const std::vector<Scenario>& held_out,
+                                     const VerificationOptions& v) {
+  std::vector<PlantOutcome> outcomes;
+  for (std::size_t k = 0; k < plants.plants.size(); ++k)
+    outcomes.push_back({plants.named[k], verifyWith(runner, *plants.plants[k], set, scenarios, held_out, v)});
+  return summarizePlants(std::move(outcomes));
+}
+
 // Step 8 (an uncertain arm): the robust gains on the verification plants — the corners again and
 // random plants of another seed than the tuning ones — on every tuning and held-out scenario.
-void verifyRobust(const Arm& arm, const std::vector<Scenario>& scenarios, const std::vector<Scenario>& held_out,
-                  const TuneOptions& options, const VerificationOptions& v, TuneResult& result, ThreadPool& pool,
-                  const Say& say) {
+void verifyRobust(const TunePlantList& list, const std::vector<Scenario>& scenarios, const std::vector<Scenario>& held_out,
+                  const VerificationOptions& v, TuneResult& result, const CaseRunner& runner, const Say& say) {
   RobustnessReport& r = *result.robustness;
   r.robust_nominal_worst_time = result.verification->tuning().worst_time;
-  const std::vector<NamedPlant> plants =
-      plantSet(arm, options.robust.verification_plants, options.robust.plant_seed + 1);
-  r.plants = verifyOnPlants(arm, options.model, result.gains, scenarios, plants, v, pool, held_out);
+  r.plants = verifyOnListPlants(runner, list.verification, result.gains, scenarios, held_out, v);
   say("robust verification: " + r.plants->briefReport());
 }
 
 // Step 9: the nominal optimum beside the robust one — `tune` on the arm without its uncertainty
 // (its own α and K), then those gains on the same verification plants, each run capped at
 // nominal_max_horizon (gains that fail on a corner would otherwise run to the cap of 240 s).
-void compareNominal(const Arm& arm, const std::vector<Scenario>& scenarios, const std::vector<Scenario>& held_out,
-                    const TuneOptions& options, const VerificationOptions& v, TuneResult& result, ThreadPool& pool,
-                    const Say& say) {
+void compareNominal(const Arm& arm, const TunePlantList& list, const std::vector<Scenario>& scenarios,
+                    const std::vector<Scenario>& held_out, const TuneOptions& options, const VerificationOptions& v,
+                    TuneResult& result, const CaseRunner& runner, const Say& say) {
   Arm nominal_arm = arm;
   nominal_arm.uncertainty = Uncertainty{};
   TuneOptions o = options;
   o.progress = false;
   o.robust.compare_nominal = false;
+  o.plants = &list;  // its nominal plant is this list's (the served one under mpirun)
   say("nominal optimum: tuning the nominal plant alone, for comparison");
   const TuneResult nominal = tune(nominal_arm, scenarios, held_out, o);
   NominalComparison c;
@@ -443,9 +471,7 @@ void compareNominal(const Arm& arm, const std::vector<Scenario>& scenarios, cons
   c.nominal_worst_time = nominal.verification->tuning().worst_time;
   VerificationOptions capped = v;
   capped.run.max_horizon = std::min(v.run.max_horizon, options.robust.nominal_max_horizon);
-  c.plants = verifyOnPlants(arm, options.model, nominal.gains, scenarios,
-                            plantSet(arm, options.robust.verification_plants, options.robust.plant_seed + 1), capped,
-                            pool, held_out);
+  c.plants = verifyOnListPlants(runner, list.verification, nominal.gains, scenarios, held_out, capped);
   say("nominal optimum on the verification plants: " + c.plants->briefReport());
   result.robustness->nominal = std::move(c);
 }
@@ -498,18 +524,20 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   const std::optional<SearchBounds> bounds = searchBox(arm, K_conditions, options, result);
   if (!bounds) return finish(result);
 
-  const ElasticJointPlant plant(arm, options.model);
-  // Robust tuning: stage 2 and the feasible starts simulate every scenario on the tuning plants
-  // (robustness.hpp); stage 1's surrogate and the check stay on the nominal plant.
+  // Every plant of the run (the served list under mpirun); robust tuning: stage 2 and the feasible
+  // starts simulate every scenario on the tuning plants (robustness.hpp), stage 1's surrogate and
+  // the check stay on the nominal plant.
+  const TunePlantList own = options.plants ? TunePlantList{} : tunePlantList(arm, options.model, options.robust);
+  const TunePlantList& list = options.plants ? *options.plants : own;
+  const ElasticJointPlant& plant = *list.nominal;
   const bool robust = !arm.uncertainty.empty();
-  TuningPlants tuning_plants =
-      robust ? tuningPlants(arm, options.model, options.robust.tuning_plants, options.robust.plant_seed) : TuningPlants{};
-  TuningCases cases = robust ? tuning_plants.cases(scenarios) : TuningCases(plant, scenarios);
+  TuningCases cases = robust ? list.tuning.cases(scenarios) : TuningCases(plant, scenarios);
   if (robust) {
     result.robustness = RobustnessReport{};
-    result.robustness->tuning_plants = tuning_plants.named;
+    result.robustness->tuning_plants = list.tuning.named;
   }
   ThreadPool pool(options.threads);
+  const CaseRunner runner = options.executor ? CaseRunner(pool, *options.executor, list.all()) : CaseRunner(pool);
   say(std::to_string(scenarios.size()) + " tuning scenarios" +
       (robust ? " on " + std::to_string(cases.plants.size()) + " plants" : std::string()) + ", " +
       std::to_string(held_out.size()) + " held out, " + std::to_string(pool.size()) + " threads, mode " +
@@ -532,12 +560,9 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   result.predicted_peaks = predictedPeaks(cases, start, options.limits, "stage 1's point", say);
 
   Stage2Options s2 = stage2Options(arm, cases, *bounds, options, result, say);
-  if (options.limits.any()) stretchStarts(cases, *bounds, start, s2, pool, say);
-  result.stage2 = runStage2(cases, start, s2, pool);
-  if (robust && !cancelled()) {
-    refineRobust(arm, scenarios, options, s2, tuning_plants, result, pool, say);
-    cases = tuning_plants.cases(scenarios);
-  }
+  if (options.limits.any()) stretchStarts(cases, *bounds, start, s2, runner, say);
+  result.stage2 = runStage2(cases, start, s2, runner);
+  if (robust && !cancelled()) refineRobust(scenarios, options, s2, list.probe, cases, result, runner, say);
   if (cancelled()) result.interrupted = "in stage 2 (the best candidate simulated so far is kept, unverified)";
   say("stage 2 (NLopt): worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
@@ -555,17 +580,17 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   v.progress = options.progress;
   if (!result.interrupted.empty()) return finish(result);
   v.run.cancel = options.cancel;
-  result.verification = verifyGains(plant, result.gains, scenarios, held_out, v, pool);
+  result.verification = verifyWith(runner, plant, result.gains, scenarios, held_out, v);
   say(result.verification->briefReport());
   const char* incomplete = "in verification (the tuned gains are kept, their verification is incomplete)";
   if (cancelled()) return result.interrupted = incomplete, finish(result);
 
   judgeVerification(options, result);
   if (robust) {
-    verifyRobust(arm, scenarios, held_out, options, v, result, pool, say);
+    verifyRobust(list, scenarios, held_out, v, result, runner, say);
     if (cancelled()) return result.interrupted = incomplete, finish(result);
     judgeRobust(options, result);
-    if (options.robust.compare_nominal) compareNominal(arm, scenarios, held_out, options, v, result, pool, say);
+    if (options.robust.compare_nominal) compareNominal(arm, list, scenarios, held_out, options, v, result, runner, say);
     if (cancelled()) result.robustness->nominal.reset();  // a comparison cut short compares nothing
   }
   return finish(result);

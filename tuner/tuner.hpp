@@ -71,6 +71,10 @@ struct TuneOptions {
   bool progress = false;                  ///< progress lines on stderr
   /// With an uncertain arm: the plants of robust tuning and of its verification (robustness.hpp).
   RobustOptions robust;
+  /// Under mpirun: the ranks that serve tune's runs, holding `plants` (tunePlantList of this arm
+  /// and these options); tune runs on rank 0. Both empty: this process's threads alone.
+  TaskExecutor* executor = nullptr;
+  const TunePlantList* plants = nullptr;
   /// Set to stop (Ctrl-C): the stage running ends at its next check, the result keeps what was
   /// finished (the best gains so far, unverified) and says where it stopped.
   const std::atomic<bool>* cancel = nullptr;

@@ -158,6 +158,10 @@ void bindVerifyAndTune(py::module_& m) {
       .def_readonly("alpha", &TuneResult::alpha)
       .def_property_readonly("mode", [](const TuneResult& r) { return toString(r.mode); })
       .def_readonly("verification", &TuneResult::verification)
+      .def_property_readonly("robustness",
+                             [](const TuneResult& r) {
+                               return r.robustness ? toPython(r.robustness->toJson(gainsJson)) : py::object(py::none());
+                             })
       .def_readonly("warnings", &TuneResult::warnings)
       .def_readonly("seconds", &TuneResult::seconds)
       .def("to_dict", [](const TuneResult& r) { return toPython(r.toJson()); })
@@ -198,6 +202,17 @@ void bindVerifyAndTune(py::module_& m) {
         o.max_horizon = kw.number("max_horizon", o.max_horizon);
         o.threads = threadsFrom(kw);
         o.global = !kw.flag("no_global", false);
+        // Robust tuning (an uncertain arm): the plant sets, as `tune --plants --tuning-plants --plant-seed`.
+        for (const auto& [name, count] : {std::pair{"plants", &o.robust.verification_plants},
+                                          std::pair{"tuning_plants", &o.robust.tuning_plants}})
+          if (const auto v = kw.count(name, 1)) {
+            if (arm.uncertainty.empty())
+              kw.fail(name, "needs an uncertain arm: an uncertainty: block in the arm file, or payload=, "
+                            "stiffness_tolerance=, mass_tolerance=");
+            *count = static_cast<int>(*v);
+          }
+        o.robust.plant_seed = static_cast<std::uint64_t>(kw.count("plant_seed", 0).value_or(1));
+        o.robust.compare_nominal = !kw.flag("no_nominal", false);
         py::object callback;
         o.progress = progressFrom(kw, callback, o.on_progress);
         const std::vector<Scenario> scenarios = scenariosFrom(kw, arm);
@@ -216,7 +231,9 @@ void bindVerifyAndTune(py::module_& m) {
       py::arg("arm"),
       "Gains that converge fastest on a scenario set (SPEC §5). Keywords as `ejtune tune`: stiffness, mode "
       "('strict'), scenarios=FILE, random, seed, q0, qd, holdout, torque_limit, speed_limit, trigger, tol, model, "
-      "alpha, surrogate, kp_range=(lo, hi), ..., evaluations, time_budget, max_horizon, threads, no_global. "
+      "alpha, surrogate, kp_range=(lo, hi), ..., evaluations, time_budget, max_horizon, threads, no_global; "
+      "with payload=, stiffness_tolerance= or mass_tolerance= robust tuning, and plants, tuning_plants, plant_seed, "
+      "no_nominal. "
       "An infeasible strict problem is a result: feasible is False and reason says why.");
 }
 

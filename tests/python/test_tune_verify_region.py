@@ -42,3 +42,25 @@ def test_region_theory_only(ejtune, seed_arm):
     assert 0 <= r.theory_area <= r.domain_area
     # (b) needs s · λ_min(K_P) = 400 s > α: no point with s < α/400 = 0.849 is in the theory region
     assert r.theory_area <= (2 - SEED_ALPHA / 400) * 0.8 + 1e-9
+
+
+def test_robust_tune_uses_the_worst_case_and_reports_its_plants(ejtune, seed_arm):
+    # 3 kg at the tip: α of the arm straight up with the payload (closed form, as tests/cli/uncertainty.sh).
+    m, l, g0, mp = [10.0, 7.5, 5.0], 1.0, 9.81, 3.0
+    A = [m[j] * l / 2 + l * (sum(m[j + 1:]) + mp) for j in range(3)]
+    alpha_3kg = max(np.linalg.eigvalsh(np.array([[g0 * sum(A[max(k, i):]) for i in range(3)] for k in range(3)])))
+    t = ejtune.tune(seed_arm, stiffness=[2100, 4500, 1500], payload=(0, 3), stiffness_tolerance=0.15,
+                    evaluations=20, time_budget=6, holdout=0, no_global=True, plants=3, tuning_plants=2,
+                    no_nominal=True, max_horizon=60)
+    assert t.alpha >= alpha_3kg * (1 - 1e-12) and t.alpha <= alpha_3kg * 1.01
+    r = t.robustness
+    assert [p["plant"] for p in r["tuning_plants"]][:2] == ["heaviest+softest", "lightest+stiffest"]
+    assert r["verification"]["count"] == 3 and r["nominal_optimum"] is None
+    # (a) with the softest springs: λ_min(0.85 K) > γ α.
+    assert 0.85 * 1500 > t.gains.gamma * t.alpha
+
+
+def test_robust_flags_need_an_uncertain_arm(ejtune, seed_arm):
+    with pytest.raises(ejtune.InputError) as e:
+        ejtune.tune(seed_arm, plants=4, evaluations=1)
+    assert e.value.field == "plants" and isinstance(e.value, ValueError)
