@@ -32,7 +32,8 @@ struct RobustOptions {
   /// worst of them, when slower than the tuned worst case, joins the tuning plants and stage 2
   /// polishes on the larger set (one cutting-plane round of the minimax problem).
   int probe_plants = 12;
-  long refine_evaluations = 300;  ///< the polish's budget (driver A alone)
+  /// The polish's budget (driver A alone) as a share of stage 2's per-driver evaluations (900 → 300).
+  double refine_share = 1.0 / 3.0;
   /// Longest horizon of the nominal gains' runs on the plants [s]: gains that do not converge on
   /// a corner would otherwise each run to the verification's cap (240 s).
   double nominal_max_horizon = 60.0;

@@ -287,7 +287,8 @@ void refineRobust(const std::vector<Scenario>& scenarios, const TuneOptions& opt
                   const TuningPlants& probe, TuningCases& cases, TuneResult& result, const CaseRunner& runner,
                   const Say& say) {
   const RobustOptions& r = options.robust;
-  if (probe.plants.empty() || r.refine_evaluations <= 0 || !result.stage2->score.converged) return;
+  const long refine_evaluations = std::lround(r.refine_share * static_cast<double>(s2.evaluations));
+  if (probe.plants.empty() || refine_evaluations <= 0 || !result.stage2->score.converged) return;
   const std::size_t first = 0;  // tunePlantList leaves the corners (tuned on already) out of the probe
   std::vector<const ElasticJointPlant*> probed;
   for (std::size_t k = first; k < probe.plants.size(); ++k) probed.push_back(probe.plants[k].get());
@@ -318,7 +319,7 @@ void refineRobust(const std::vector<Scenario>& scenarios, const TuneOptions& opt
   cases.plants.push_back(probe.plants[first + worst_plant].get());
   result.robustness->added_plant = probe.named[first + worst_plant].name;
   result.robustness->tuning_plants.push_back(probe.named[first + worst_plant]);
-  s2.evaluations = r.refine_evaluations;
+  s2.evaluations = refine_evaluations;
   s2.global = false;
   s2.alternatives.clear();
   s2.scan_periods = kRefineScanPeriods;

@@ -26,7 +26,8 @@ check() {  # NAME RANKS ARGS...
     "$WORK/$name-mpi.json" "$ranks" || fail "$name: ranks"
   [[ -s "$WORK/$name/gains.yaml" ]] || fail "$name: rank 0 wrote no gains.yaml"
 }
-check nominal 2 --stiffness 2100,4500,1500 --evaluations 40
-check robust 3 --stiffness 2100,4500,1500 --payload 0:3 --stiffness-tolerance 0.15 --evaluations 30 \
+# A CPU budget far beyond what the evaluations take: the evaluations alone end stage 2.
+check nominal 2 --stiffness 2100,4500,1500 --evaluations 40 --time-budget 1000
+check robust 3 --stiffness 2100,4500,1500 --payload 0:3 --stiffness-tolerance 0.15 --evaluations 30 --time-budget 1000 \
   --tuning-plants 3 --plants 3 --holdout 2
 echo "mpi_tune: ok (nominal on 2 ranks, robust on 3: the one-process results)"
