@@ -211,7 +211,8 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
                   "uncertain arm: plants stage 2 tunes on, the two corners then random ones (default 4)");
   sub->add_option("--plants", flags->plants,
                   "uncertain arm: plants of the verification, the corners then random ones of --plant-seed + 1 (default 8)");
-  sub->add_option("--plant-seed", flags->plant_seed, "seed of the random tuning plants (default 1)");
+  sub->add_option("--plant-seed", flags->plant_seed, "seed of the random tuning plants (default 1)")
+      ->check(seedCheck());
   sub->add_flag("--no-nominal", flags->no_nominal,
                 "uncertain arm: skip the nominal optimum (tuned without the uncertainty) reported beside the robust one");
   sub->add_flag("--no-global", flags->no_global, "stage 2 with driver A only (no second basin, no CRS2 global search)");

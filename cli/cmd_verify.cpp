@@ -95,7 +95,8 @@ const Registrar registrar({50, [](CLI::App& app) -> std::function<int()> {
   addUncertaintyFlags(sub, flags->uncertainty);
   sub->add_option("--plants", flags->plants,
                   "also verify on N plants of the uncertain arm: the two corners, then random ones (default 0)");
-  sub->add_option("--plant-seed", flags->plant_seed, "seed of the random plants (default 1)");
+  sub->add_option("--plant-seed", flags->plant_seed, "seed of the random plants (default 1)")
+      ->check(seedCheck());
   addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };

@@ -268,11 +268,20 @@ DriveModel parseDriveModel(const std::string& text) {
   throw InputError("--model", 0, "--model", "must be reduced or complete, not '" + text + "'");
 }
 
+CLI::Validator seedCheck() {
+  return CLI::Validator(
+      [](std::string& text) {
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        return digits ? std::string() : "must be a non-negative integer, not '" + text + "'";
+      },
+      "SEED");
+}
+
 void addScenarioFlags(CLI::App* sub, ScenarioFlags& flags, const std::string& seed_help, const std::string& q0_help,
                       const std::string& qd_help) {
   sub->add_option("--scenarios", flags.file, "scenario file: a YAML list of {q0, qd}");
   sub->add_option("--random", flags.random, "N random start/target pairs over the joint domain");
-  sub->add_option("--seed", flags.seed, seed_help);
+  sub->add_option("--seed", flags.seed, seed_help)->check(seedCheck());
   sub->add_option("--q0", flags.q0, q0_help);
   sub->add_option("--qd", flags.qd, qd_help);
 }

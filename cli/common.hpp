@@ -108,6 +108,9 @@ struct RunFlags {
 void addRunFlags(CLI::App* sub, RunFlags& flags);
 DriveModel parseDriveModel(const std::string& text);
 
+/// For a seed flag: CLI11 would read "-1" into an unsigned seed as 2^64 − 1.
+CLI::Validator seedCheck();
+
 /// The scenario set of tune and verify: --scenarios FILE, --random N, --seed S, --q0/--qd.
 struct ScenarioFlags {
   std::string file, q0, qd;

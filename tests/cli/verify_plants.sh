@@ -70,4 +70,16 @@ for args in "--plants 3" "--plants -1 --payload 0:3" "--plants 5000 --payload 0:
   grep -qF -- "--plants" "$work/err" || { echo "FAIL: verify $args: no --plants in: $(cat "$work/err")"; exit 1; }
   [[ ! -e "$work/bad" ]] || { echo "FAIL: verify $args wrote --out"; exit 1; }
 done
+# A negative seed is refused, not read as 2^64 − 1 (CLI11 wraps unsigned values).
+for args in "--payload 0:3 --plants 2 --plant-seed -1:--plant-seed" "--random 2 --seed -3:--seed"; do
+  flag="${args##*:}"
+  set +e
+  # shellcheck disable=SC2086
+  "$ejtune" verify "$arm" --gains "$work/tune/gains.yaml" ${args%:*} --out "$work/bad" > /dev/null 2> "$work/err"
+  rc=$?
+  set -e
+  [[ $rc -eq 2 ]] || { echo "FAIL: verify ${args%:*} exited $rc (want 2)"; exit 1; }
+  grep -qF -- "$flag: must be a non-negative integer" "$work/err" || { echo "FAIL: $(cat "$work/err")"; exit 1; }
+  [[ ! -e "$work/bad" ]] || { echo "FAIL: verify ${args%:*} wrote --out"; exit 1; }
+done
 echo "verify_plants: ok"
