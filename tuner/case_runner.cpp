@@ -7,6 +7,20 @@
 
 namespace ejtune {
 
+std::vector<CaseJob> caseJobs(const TuningCases& cases, const GainSet& set, const RunSettings& settings) {
+  std::vector<CaseJob> jobs;
+  jobs.reserve(cases.size());
+  for (std::size_t k = 0; k < cases.size(); ++k) jobs.push_back({&cases.plant(k), set, cases.scenario(k), settings});
+  return jobs;
+}
+
+std::vector<ScenarioOutcome> CaseRunner::runAll(const std::vector<CaseJob>& jobs) const {
+  std::vector<ScenarioOutcome> outcomes;
+  outcomes.reserve(jobs.size());
+  for (auto& o : run(jobs)) outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
+  return outcomes;
+}
+
 std::vector<std::optional<ScenarioOutcome>> CaseRunner::run(const std::vector<CaseJob>& jobs,
                                                             const std::function<bool()>& skip) const {
   std::vector<std::optional<ScenarioOutcome>> outcomes(jobs.size());

@@ -16,6 +16,7 @@
 #include "tuner/scenario_run.hpp"
 #include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
+#include "tuner/tuning_cases.hpp"
 
 namespace ejtune {
 
@@ -26,6 +27,9 @@ struct CaseJob {
   RunSettings settings;
   bool held_out = false;
 };
+
+/// One job per case (plant k / m, scenario k % m), all with `set` and `settings`.
+std::vector<CaseJob> caseJobs(const TuningCases& cases, const GainSet& set, const RunSettings& settings);
 
 class CaseRunner {
  public:
@@ -40,6 +44,9 @@ class CaseRunner {
   /// across ranks once per batch, on rank 0 — and a skipped job has no result.
   std::vector<std::optional<ScenarioOutcome>> run(const std::vector<CaseJob>& jobs,
                                                   const std::function<bool()>& skip = {}) const;
+
+  /// run() without a skip, every result present (a cancelled run is an empty outcome).
+  std::vector<ScenarioOutcome> runAll(const std::vector<CaseJob>& jobs) const;
 
   ThreadPool& pool() const { return pool_; }
   unsigned threads() const { return pool_.size(); }

@@ -242,8 +242,8 @@ std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::ve
   std::vector<CaseJob> jobs;
   jobs.reserve(candidates.size() * m);
   for (const Candidate& c : candidates) {
-    const GainSet set = loopGains(c);
-    for (std::size_t k = 0; k < m; ++k) jobs.push_back({&cases.plant(k), set, cases.scenario(k), settings});
+    const std::vector<CaseJob> each = caseJobs(cases, loopGains(c), settings);
+    jobs.insert(jobs.end(), each.begin(), each.end());
   }
   const std::vector<std::optional<ScenarioOutcome>> ran =
       runner.run(jobs, [cpu_deadline] { return processCpuSeconds() > cpu_deadline; });
@@ -269,11 +269,7 @@ Stage2Score scoreCandidate(const TuningCases& cases, const Candidate& candidate,
   if (!adaptive) return scoreCandidates(cases, {candidate}, run, horizon, runner).front();
   RunSettings settings = run;
   settings.min_horizon = std::min(run.min_horizon, horizon);
-  std::vector<CaseJob> jobs;
-  for (std::size_t k = 0; k < cases.size(); ++k) jobs.push_back({&cases.plant(k), loopGains(candidate), cases.scenario(k), settings});
-  std::vector<ScenarioOutcome> outcomes;
-  for (auto& o : runner.run(jobs)) outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
-  return scoreOutcomes(outcomes, candidate, run);
+  return scoreOutcomes(runner.runAll(caseJobs(cases, loopGains(candidate), settings)), candidate, run);
 }
 
 nlohmann::json Stage2Driver::toJson() const {

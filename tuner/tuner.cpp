@@ -289,22 +289,16 @@ void refineRobust(const std::vector<Scenario>& scenarios, const TuneOptions& opt
   const RobustOptions& r = options.robust;
   const long refine_evaluations = std::lround(r.refine_share * static_cast<double>(s2.evaluations));
   if (probe.plants.empty() || refine_evaluations <= 0 || !result.stage2->score.converged) return;
-  const std::size_t first = 0;  // tunePlantList leaves the corners (tuned on already) out of the probe
-  std::vector<const ElasticJointPlant*> probed;
-  for (std::size_t k = first; k < probe.plants.size(); ++k) probed.push_back(probe.plants[k].get());
-  const TuningCases probe_cases(probed, scenarios);
+  // tunePlantList leaves the corners (tuned on already) out of the probe.
   RunSettings run = s2.run;
   run.adaptive = false;
   run.min_horizon = run.max_horizon;  // runs end once converged (stop_when_converged)
-  const GainSet loop = loopGains(result.stage2->best);
-  std::vector<CaseJob> jobs;
-  for (std::size_t k = 0; k < probe_cases.size(); ++k) jobs.push_back({&probe_cases.plant(k), loop, probe_cases.scenario(k), run});
-  std::vector<ScenarioOutcome> outcomes;
-  for (auto& o : runner.run(jobs)) outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
+  const std::vector<ScenarioOutcome> outcomes =
+      runner.runAll(caseJobs(probe.cases(scenarios), loopGains(result.stage2->best), run));
   const std::size_t m = scenarios.size();
   double worst = -1.0;
   std::size_t worst_plant = 0;
-  for (std::size_t p = 0; p < probed.size(); ++p)
+  for (std::size_t p = 0; p < probe.plants.size(); ++p)
     for (std::size_t k = p * m; k < (p + 1) * m; ++k) {
       const ScenarioOutcome& o = outcomes[k];
       const double t = o.converged && !(o.limit_excess > 1e-9) ? *o.convergence_time : kInfinity;
@@ -312,13 +306,13 @@ void refineRobust(const std::vector<Scenario>& scenarios, const TuneOptions& opt
     }
   result.robustness->probe_worst_time = std::isfinite(worst) ? std::optional(worst) : std::nullopt;
   const double tuned = *result.stage2->score.worst_time;
-  say("robust probe: stage 2's best on " + std::to_string(probed.size()) + " more plants: worst " +
+  say("robust probe: stage 2's best on " + std::to_string(probe.plants.size()) + " more plants: worst " +
       (std::isfinite(worst) ? std::to_string(worst) + " s" : std::string("not converged")) + " on " +
-      probe.named[first + worst_plant].name + " (tuned worst case " + std::to_string(tuned) + " s)");
+      probe.named[worst_plant].name + " (tuned worst case " + std::to_string(tuned) + " s)");
   if (!(worst > tuned + kProbeMargin)) return;
-  cases.plants.push_back(probe.plants[first + worst_plant].get());
-  result.robustness->added_plant = probe.named[first + worst_plant].name;
-  result.robustness->tuning_plants.push_back(probe.named[first + worst_plant]);
+  cases.plants.push_back(probe.plants[worst_plant].get());
+  result.robustness->added_plant = probe.named[worst_plant].name;
+  result.robustness->tuning_plants.push_back(probe.named[worst_plant]);
   s2.evaluations = refine_evaluations;
   s2.global = false;
   s2.alternatives.clear();
@@ -420,7 +414,7 @@ VerificationResult verifyWith(const CaseRunner& runner, const ElasticJointPlant&
   VerificationResult result;
   result.limits = v.run.limits;
   result.tolerance = v.run.tolerance;
-  for (auto& o : runner.run(jobs)) result.outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
+  result.outcomes = runner.runAll(jobs);
   if (v.progress)
     for (const ScenarioOutcome& o : result.outcomes)
       v.on_progress ? v.on_progress(o.briefReport()) : void(std::cerr << "verify: " << o.briefReport() << "\n");
