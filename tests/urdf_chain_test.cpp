@@ -216,6 +216,18 @@ TEST(UrdfChain, ErrorsNameTheLineAndTheFieldOfTheElementAtFault) {
       {head + "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n"
               "  </joint>\n  <link name=\"b\"/>\n</robot>\n",
        "<joint name=\"j\"", "joint[j]"},
+      // A NaN in an inertia (urdfdom reads it as a finite value): that attribute, on its line.
+      {head + joint + "  <link name=\"b\">\n    <inertial><mass value=\"2\"/>\n"
+                      "      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"NaN\" iyz=\"0\" izz=\"1\"/></inertial>\n  </link>\n</robot>\n",
+       "<inertia ixx", "link[b].inertial.inertia.iyy"},
+      // A number out of double's range, and a negative effort limit: the attribute, on its line.
+      {head + "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n"
+              "    <origin xyz=\"0 1e400 0\"/>\n    <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"
+              "  </joint>\n  <link name=\"b\"/>\n</robot>\n",
+       "<origin xyz", "joint[j].origin.xyz"},
+      {head + "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n"
+              "    <limit lower=\"-1\" upper=\"1\" effort=\"-1\" velocity=\"1\"/>\n  </joint>\n  <link name=\"b\"/>\n</robot>\n",
+       "<limit lower", "joint[j].limit.effort"},
       // Malformed XML: the line TinyXML stops at.
       {head + joint + "  <link name=\"b\">\n</robot>\n", "</robot>", "xml"},
   };

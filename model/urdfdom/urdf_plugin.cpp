@@ -4,8 +4,12 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <map>
+#include <sstream>
 #include <utility>
 
 #include "model/urdf_document.hpp"
@@ -91,6 +95,53 @@ struct XmlLines {
   std::map<std::string, int> links, joints;
 };
 
+// The numeric attributes a chain is built from, by element: each must be finite numbers in full
+// ("NaN", "1e400", "1x" are refused here: urdfdom's own reading lets some through as finite
+// values), and a joint's effort and velocity limits must not be negative (0 is urdfdom's "none").
+struct NumericAttribute {
+  const char* element;
+  const char* attribute;
+  bool non_negative;
+};
+constexpr NumericAttribute kNumeric[] = {
+    {"mass", "value", false},  // a negative mass: the chain builder says so, on the <link>     {"inertia", "ixx", false},     {"inertia", "ixy", false},
+    {"inertia", "ixz", false},   {"inertia", "iyy", false},     {"inertia", "iyz", false},
+    {"inertia", "izz", false},   {"origin", "xyz", false},      {"origin", "rpy", false},
+    {"axis", "xyz", false},      {"limit", "lower", false},     {"limit", "upper", false},
+    {"limit", "effort", true},   {"limit", "velocity", true},   {"dynamics", "damping", false},
+    {"dynamics", "friction", false}};
+
+// Where an element sits, for the message: link[l1].inertial.inertia, joint[j1].limit.
+std::string fieldOf(const TiXmlElement& top, const std::string& path, const char* attribute) {
+  const char* name = top.Attribute("name");
+  return top.ValueStr() + "[" + (name ? name : "?") + "]" + path + "." + attribute;
+}
+
+// The first bad numeric attribute under `e` (recursion bounded: the XML's depth is checked first).
+bool checkNumbers(const TiXmlElement& top, const TiXmlElement& e, const std::string& path, UrdfDocument& doc) {
+  for (const NumericAttribute& n : kNumeric) {
+    if (e.ValueStr() != n.element) continue;
+    const char* value = e.Attribute(n.attribute);
+    if (!value) continue;
+    std::istringstream tokens(value);
+    for (std::string token; tokens >> token;) {
+      errno = 0;
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);
+      const bool number = end && *end == '\0' && errno != ERANGE && std::isfinite(v);
+      if (number && !(n.non_negative && v < 0.0)) continue;
+      doc.error_line = e.Row();
+      doc.error_field = fieldOf(top, path, n.attribute);
+      doc.messages = std::string(n.element) + " " + n.attribute + "='" + std::string(value).substr(0, 40) + "': " +
+                     (number ? "must not be negative" : "'" + token.substr(0, 40) + "' is not a finite number");
+      return false;
+    }
+  }
+  for (const TiXmlElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement())
+    if (!checkNumbers(top, *c, path + "." + c->ValueStr(), doc)) return false;
+  return true;
+}
+
 bool readLines(const std::string& text, UrdfDocument& doc, XmlLines& lines) {
   TiXmlDocument xml;
   xml.Parse(text.c_str());
@@ -109,6 +160,7 @@ bool readLines(const std::string& text, UrdfDocument& doc, XmlLines& lines) {
     if (!name) continue;
     if (e->ValueStr() == "link") lines.links.emplace(name, e->Row());
     if (e->ValueStr() == "joint") lines.joints.emplace(name, e->Row());
+    if ((e->ValueStr() == "link" || e->ValueStr() == "joint") && !checkNumbers(*e, *e, "", doc)) return false;
   }
   return true;
 }
