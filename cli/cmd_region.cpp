@@ -29,6 +29,7 @@ namespace {
 
 /// Wall-clock budget of one simulated point [s]; a point takes milliseconds to a second.
 constexpr double kRegionRunSeconds = 120.0;
+constexpr double kMaxRegionHorizon = 10000.0;  ///< longest --duration [s]
 
 struct RegionFlags {
   ArmFlags arm;
@@ -130,6 +131,12 @@ int run(const RegionFlags& f) {
   base.q_initial = parseVectorFlag(f.q0, n, "--q0");
   base.q_desired = parseVectorFlag(f.qd, n, "--qd");
   base.simulation.duration = positiveScalarFlag(f.duration, "--duration", base.simulation.duration);
+  // Every point is simulated over the whole horizon (and the report's figure runs too): a horizon
+  // of days would spend each point's wall-clock budget, point after point.
+  if (base.simulation.duration > kMaxRegionHorizon)
+    throw InputError("--duration", 0, "--duration",
+                     "at most " + std::to_string(static_cast<int>(kMaxRegionHorizon)) +
+                         " s for region (every point is simulated to the horizon); simulate takes longer ones");
   base.simulation.tolerance = positiveScalarFlag(f.tol, "--tol", base.simulation.tolerance);
   base.simulation.max_seconds = kRegionRunSeconds;  // a stiff point ends as a stopped run, not a hang
   applyLimits(resolveLimits(f.limits, base.arm), base.simulation);

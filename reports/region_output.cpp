@@ -1,5 +1,6 @@
 #include "reports/region_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +20,9 @@
 
 namespace ejtune {
 namespace {
+
+/// Wall-clock budget of each run behind the report's time-response figures [s].
+constexpr double kFigureRunSeconds = 20.0;
 
 std::string number(double v) {
   if (!std::isfinite(v)) return std::isnan(v) ? "NaN" : (v > 0 ? "Inf" : "-Inf");
@@ -266,6 +270,9 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
       SimulationOptions options = base.simulation;
       options.trigger = p.setting.set.trigger;
       options.record_series = true;
+      // A figure's run: the figure shows what was simulated when the budget ended it (a horizon
+      // of 1e308 s would otherwise hold the report for the region points' 120 s per run).
+      options.max_seconds = std::min(options.max_seconds, kFigureRunSeconds);
       IterativeController it = p.setting.set.controller(base.q_desired);
       p.iterative = simulate(plant, it, plant.restingState(base.q_initial), base.q_desired, options);
       PdController pd(p.setting.set.gains, base.q_desired);

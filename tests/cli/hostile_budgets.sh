@@ -41,6 +41,10 @@ expect_json "stiff arm: 20000 steps taken" 'j["steps"]' 20000
 run "--kd 1e9" 200 simulate "$SEED" --kp 600,500,400 --kd 1e9 --beta 0.47 "${SCEN[@]}" --max-seconds 2 --json
 expect_json "--kd 1e9 is a result" 'j["diverged"] or j["converged"] or "stopped" in j or j["final"]["time"] > 0' True
 
+# region simulates every point (and the report's figure runs) over the whole horizon: at most 1e4 s.
+expect_bad "region --duration 1e308" "--duration" "at most 10000 s" -- region "$SEED" --x stiffness_scale:0.5:2 \
+  --y kp_scale:0.5:2 "${GAINS[@]}" "${SCEN[@]}" --resolution 4 --coarse 3 --duration 1e308
+
 # Threads: 100 000 are clamped (4 per core) with a note.
 run "verify --threads 100000" 120 verify "$SEED" "${GAINS[@]}" "${SCEN[@]}" --threads 100000 --json
 grep -qF "clamped to" "$WORK/stderr" || fail "verify --threads 100000: no clamp note: $(head -3 "$WORK/stderr")"
@@ -50,7 +54,7 @@ expect_json "verify --threads 100000 verifies" 'j["scenarios"] >= 1' True
 # AddressSanitizer reserves terabytes of shadow memory at start and cannot run under ulimit -v at
 # all (scripts/sanitize.sh): those two cases are skipped for a sanitizer build.
 rm -f "$WORK/rc"
-if ldd "$EJTUNE" 2> /dev/null | grep -q libasan; then
+if ldd "$EJTUNE" 2> /dev/null | grep libasan > /dev/null; then  # not grep -q: ldd would die of SIGPIPE, and pipefail fail the test
   echo "note: a sanitizer build: the ulimit -v cases are skipped"
   echo 0 > "$WORK/rc"
 else
