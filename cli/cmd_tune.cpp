@@ -146,6 +146,10 @@ int run(const TuneFlags& f) {
   ThreadPool pool(options.threads > 0 ? options.threads : threadsPerRank());
   TaskExecutor executor(pool);
   const TunePlantList plants = tunePlantList(arm, options.model, options.robust);
+  // mpirun answers Ctrl-C with SIGTERM to every rank: each rank takes it as Ctrl-C, so the
+  // servers' simulations end at their next step, rank 0's batch completes as cancelled and rank 0
+  // writes what was finished, as one process does — within the second before mpirun's SIGKILL.
+  if (executor.ranks() > 1) interruptOnTermination();
   if (!executor.root()) {
     serveRunRequests(executor, plants.all(), &installInterruptFlag());
     return kSuccess;
@@ -154,6 +158,8 @@ int run(const TuneFlags& f) {
     options.executor = &executor;
     options.plants = &plants;
     if (options.threads == 0) options.threads = threadsPerRank();
+    std::cerr << "tune: " << executor.ranks() << " ranks; on Ctrl-C the best gains so far are kept if rank 0 writes "
+              << "them before mpirun's SIGKILL (odls_base_sigkill_timeout, 1 s by default)\n";
   }
   const std::string out = prepareOutDir(f.output);
 
@@ -167,18 +173,29 @@ int run(const TuneFlags& f) {
   nlohmann::json json = result.toJson();
   json[kRanksKey] = executor.ranks();
   if (!result.interrupted.empty()) return interrupted(f, result, json, scenarios, out);
-  emit(f.output, json, result.fullReport());
-  if (!result.feasible) throw NoSolution(result.reason);
-  if (!out.empty()) {
-    writeGainSet(out + "/gains.yaml", result.gains);
-    writeFileAtomically(out + "/tune.json", jsonText(json) + "\n");
-    writeScenarioFile(out + "/scenarios.yaml", scenarios);
-    if (!held_out.empty()) writeScenarioFile(out + "/held_out.yaml", held_out);
-    const bool plants = result.robustness && result.robustness->plants;
-    if (plants) writeFileAtomically(out + "/plants.csv", result.robustness->plants->table());
-    std::cerr << "tune: wrote " << out << "/gains.yaml, tune.json, scenarios.yaml"
-              << (held_out.empty() ? "" : ", held_out.yaml") << (plants ? ", plants.csv" : "") << "\n";
+  if (!result.feasible) {
+    emit(f.output, json, result.fullReport());
+    throw NoSolution(result.reason);
   }
+  // The files first, then stdout: a failed write is then the one JSON object under --json (its
+  // error names the file); as text the report is still printed before the error.
+  const bool plant_table = result.robustness && result.robustness->plants;
+  if (!out.empty()) {
+    try {
+      writeGainSet(out + "/gains.yaml", result.gains);
+      writeFileAtomically(out + "/tune.json", jsonText(json) + "\n");
+      writeScenarioFile(out + "/scenarios.yaml", scenarios);
+      if (!held_out.empty()) writeScenarioFile(out + "/held_out.yaml", held_out);
+      if (plant_table) writeFileAtomically(out + "/plants.csv", result.robustness->plants->table());
+    } catch (...) {
+      if (!f.output.json) emit(f.output, json, result.fullReport());
+      throw;
+    }
+  }
+  emit(f.output, json, result.fullReport());
+  if (!out.empty())
+    std::cerr << "tune: wrote " << out << "/gains.yaml, tune.json, scenarios.yaml"
+              << (held_out.empty() ? "" : ", held_out.yaml") << (plant_table ? ", plants.csv" : "") << "\n";
   return kSuccess;
 }
 

@@ -16,6 +16,11 @@ extern "C" void onInterrupt(int) {
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
 }
 
+extern "C" void onTerminationRequest(int) {
+  interrupted.store(true);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
 const char* exit_message = "";
 const char* exit_json = "";
 
@@ -47,6 +52,11 @@ extern "C" void onTermination(int) {
 void installTerminationNote(const char* message) {
   termination_note = message;
   std::signal(SIGTERM, onTermination);
+}
+
+void interruptOnTermination() {
+  (void)installInterruptFlag();
+  std::signal(SIGTERM, onTerminationRequest);
 }
 
 void installInterruptExit(const char* message, const char* json) {

@@ -19,6 +19,11 @@ void installInterruptExit(const char* message, const char* json);
 /// `message` must outlive the run.
 void installTerminationNote(const char* message);
 
+/// For every rank of an MPI run that can stop between steps (tune): SIGTERM, which mpirun sends
+/// every rank when it is interrupted (and SIGKILL odls_base_sigkill_timeout later, 1 s by
+/// default), sets the same flag as the first Ctrl-C. A second SIGTERM ends the process.
+void interruptOnTermination();
+
 /// True once Ctrl-C was pressed with the handler installed (false if it never was installed).
 bool interruptRequested();
 

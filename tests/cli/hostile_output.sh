@@ -37,4 +37,19 @@ ls "$WORK/ok" | grep -q 'tmp-' && fail "a temporary file was left after a good r
 [[ "$(stat -c %a "$WORK/ok/summary.json")" == "$(umask -S > /dev/null; printf '%o' $((0666 & ~$(umask))))" ]] ||
   fail "summary.json has mode $(stat -c %a "$WORK/ok/summary.json"), not 0666 less the umask"
 
+# tune writes its files before it prints: a failed write leaves one JSON object on stdout (the
+# error naming the file), not the result followed by the error.
+(
+  trap '' XFSZ
+  ulimit -f 1
+  timeout 120 "$EJTUNE" tune "$SEED" --stiffness 2100,4500,1500 --random 1 --holdout 1 --evaluations 6 --time-budget 2 \
+    --threads 1 --quiet --out "$WORK/tune-full" --json > "$WORK/stdout" 2> "$WORK/stderr"
+  echo $? > "$WORK/rc"
+)
+rc="$(cat "$WORK/rc")"
+[[ $rc -eq 1 ]] || fail "tune: a failed write exited $rc (want 1): $(tail -3 "$WORK/stderr")"
+expect_json "tune, failed write: one JSON object, exit" 'j["exit"]' 1
+expect_json "tune, failed write: the file named" '"tune-full/" in j["error"]["file"]' True
+grep -qF "wrote" "$WORK/stderr" && fail "tune said 'wrote' after a failed write"
+
 finish
