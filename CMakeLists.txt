@@ -93,6 +93,9 @@ function(ejtune_link name)
 endfunction()
 
 ejtune_layer(ejtune_model model)
+if(EJTUNE_SANITIZE)  # instrumented libraries need the sanitizers' runtimes in whatever links them
+  target_link_options(ejtune_model INTERFACE -fsanitize=address,undefined)
+endif()
 # yaml-cpp: the static archive in the build (see above); an installed package links the
 # consumer's yaml-cpp target (ejtuneConfig.cmake finds it).
 ejtune_link(ejtune_model Eigen3::Eigen $<BUILD_INTERFACE:${EJTUNE_YAML}> $<INSTALL_INTERFACE:yaml-cpp>

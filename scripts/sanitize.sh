@@ -14,8 +14,9 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$root/build-sanitize"
 jobs="${JOBS:-2}"
 
+# -O1 -g1: line tables are all the reports' stack traces need, and they compile faster than -O2 -g.
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEJTUNE_SANITIZE=ON \
-  -DEJTUNE_BUILD_BENCH=OFF
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
 if [[ -n "${EJTUNE_SANITIZE_TARGETS:-}" ]]; then
   # shellcheck disable=SC2086  # a list of target names
   cmake --build "$build" -j"$jobs" --target $EJTUNE_SANITIZE_TARGETS

@@ -20,12 +20,23 @@ foreach(script ${script_tests})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ejtune> ${CMAKE_SOURCE_DIR})
 endforeach()
 
+# A sanitizer build (scripts/sanitize.sh): Python itself is not instrumented, so the sanitizers'
+# runtimes must be loaded before the module is; and the interpreter keeps its allocations to the end.
+set(ejtune_python_env)
+if(EJTUNE_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan_runtime
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(ejtune_python_env "LD_PRELOAD=${asan_runtime} ${ubsan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 # The Python module's pytest suite (tests/python/), on the build tree's module.
 if(EJTUNE_PYTHON)
   add_test(NAME python.pytest
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${EJTUNE_PYTHON_BUILD_DIR};EJTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "PYTHONPATH=${EJTUNE_PYTHON_BUILD_DIR};EJTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR};${ejtune_python_env}")
 endif()
 
 # The package: install into an empty prefix, build tests/downstream/ against it and import the

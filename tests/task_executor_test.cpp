@@ -157,8 +157,15 @@ TEST(TaskExecutor, UnderMpirunEveryRankGetsTheSameResults) {
   if (!launchedAsRankSupported()) GTEST_SKIP() << "ejtune built without MPI";
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   const std::string log = (std::filesystem::temp_directory_path() / ("executor_mpi." + std::to_string(getpid()))).string();
+#if defined(__SANITIZE_ADDRESS__)
+  // A sanitizer build (scripts/sanitize.sh): OpenMPI keeps its allocations, some in components it
+  // has unloaded, to the end of the process; LeakSanitizer would fail every rank on them.
+  const std::string leaks = "ASAN_OPTIONS=detect_leaks=0 ";
+#else
+  const std::string leaks;
+#endif
   const std::string command =
-      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 EJTUNE_EXECUTOR_TEST_CHILD=1 "
+      leaks + "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 EJTUNE_EXECUTOR_TEST_CHILD=1 "
       "mpirun --oversubscribe --mca btl self,vader -n 3 '" + self + "' --gtest_color=no --gtest_filter='TaskExecutorRanks.*' > '" + log +
       "' 2>&1";
   const int rc = std::system(command.c_str());

@@ -119,7 +119,7 @@ resume_and_check "$WORK/kill" "$kept_kill" 1
 #    allocation fails with bad_alloc, or its threads cannot start) ends the run on every rank, and
 #    rank 0 names rank 2 and says how to go on. Not for a sanitizer build (ASan cannot run under ulimit -v).
 note3="not run (sanitizer build)"
-if ! ldd "$EJTUNE" 2> /dev/null | grep -q libasan; then
+if ! ldd "$EJTUNE" 2> /dev/null | grep libasan > /dev/null; then  # not grep -q: SIGPIPE + pipefail
   cat > "$WORK/rank2-limited.sh" <<'SH'
 #!/usr/bin/env bash
 if [[ "$OMPI_COMM_WORLD_RANK" == 2 ]]; then ulimit -v 250000; fi

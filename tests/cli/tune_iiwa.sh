@@ -119,7 +119,9 @@ for mode in ("strict", "relaxed"):
     for o in tune["verification"]["per_scenario"]:
         assert o["converged"], o
         t_c = o["convergence_time"]
-        run = simulate(gains_file, o, t_c + 2 * window + 1, ("--rtol", "1e-11", "--atol", "1e-11"))
+        # A wall-clock budget far past the default: a sanitizer build runs the tight integration
+        # several times slower, and the default budget cut it short there.
+        run = simulate(gains_file, o, t_c + 2 * window + 1, ("--rtol", "1e-11", "--atol", "1e-11", "--max-seconds", "900"))
         assert run["converged"], (mode, o["origin"], run["final"])
         # t_c is where ‖q − q_d‖∞ last enters the band: tighter integration moves it by little.
         assert abs(run["convergence_time"] - t_c) <= 0.02 + 0.01 * t_c, (run["convergence_time"], t_c)

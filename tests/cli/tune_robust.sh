@@ -17,7 +17,12 @@ work="$(mktemp -d "${TMPDIR:-/tmp}/tune_robust.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
 K=2100,4500,1500
 
-"$ejtune" tune "$arm" --stiffness $K --payload 0:3 --stiffness-tolerance 0.15 --quiet --json \
+# Stage 2 stops at its evaluation budget, or at its CPU-time guard (56 s) if that comes first. A
+# sanitizer build runs several times slower: there the guard is raised so that the evaluations
+# end stage 2, as they do in the Release build (under ASan the default guard gave 15.9 s below).
+guard=()
+if ldd "$ejtune" 2> /dev/null | grep libasan > /dev/null; then guard=(--time-budget 600); fi  # not grep -q: pipefail
+"$ejtune" tune "$arm" --stiffness $K --payload 0:3 --stiffness-tolerance 0.15 --quiet --json "${guard[@]}" \
   --out "$work/tune" > "$work/tune.json"
 test -s "$work/tune/plants.csv"
 

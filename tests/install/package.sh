@@ -62,7 +62,13 @@ PYEOF
 if [ -z "$module" ]; then echo "package: ok (no Python module: EJTUNE_PYTHON=OFF)"; exit 0; fi
 pydir="$(dirname "$(dirname "$module")")"
 cd "$WORK"  # not the source tree: `import ejtune` must come from the prefix
-PYTHONPATH="$pydir" "$PY" - "$SRC" "$PREFIX" <<'PYEOF'
+# A sanitizer build (scripts/sanitize.sh): the uninstrumented interpreter must preload the
+# sanitizers' runtimes before it loads the module (and its own allocations live to the end).
+preload=()
+if ldd "$module" 2> /dev/null | grep libasan > /dev/null; then  # not grep -q: SIGPIPE + pipefail
+  preload=(env "LD_PRELOAD=$(c++ -print-file-name=libasan.so) $(c++ -print-file-name=libubsan.so)" ASAN_OPTIONS=detect_leaks=0)
+fi
+PYTHONPATH="$pydir" "${preload[@]}" "$PY" - "$SRC" "$PREFIX" <<'PYEOF'
 import math, sys
 import numpy as np
 src, prefix = sys.argv[1], sys.argv[2]

@@ -16,7 +16,7 @@ if [[ ! -e "$(dirname "$EJTUNE")/libejtune_mpi.so" ]]; then
 fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 # A sanitizer build (scripts/sanitize.sh): OpenMPI keeps its allocations to the end of the process.
-if ldd "$EJTUNE" 2> /dev/null | grep -q libasan || ldd "$(dirname "$EJTUNE")/libejtune_mpi.so" 2> /dev/null | grep -q libasan; then
+if ldd "$EJTUNE" "$(dirname "$EJTUNE")/libejtune_mpi.so" 2> /dev/null | grep libasan > /dev/null; then  # not grep -q: SIGPIPE + pipefail
   export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
 fi
 # --oversubscribe: more ranks than cores; the TMPDIR for OpenMPI's session files stays short.
