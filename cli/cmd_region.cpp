@@ -287,9 +287,9 @@ int run(const RegionFlags& f) {
   journal->check();
 
   if (result.interrupted) {
-    std::cerr << "region: interrupted; " << simulated_done << " new simulations and every finished point are kept in "
-              << journal->path() << "\nregion: continue with the same command and --resume " << out << "\n";
-    return 130;
+    return reportInterrupted(f.output, "region: interrupted (Ctrl-C); " + std::to_string(simulated_done) +
+                                           " new simulations and every finished point are kept in " + journal->path() +
+                                           "\nregion: continue with the same command and --resume " + out);
   }
   nlohmann::json json = result.toJson();
   json["alpha"] = {{"value", alpha}, {"source", alpha_source}};
@@ -307,9 +307,9 @@ int run(const RegionFlags& f) {
     context.warnings = warnings;
     const auto figures = writeRegionReport(out, result, context);
     if (interruptRequested()) {  // during the figures: the points are all kept, the report is not whole
-      std::cerr << "region: interrupted while rendering the figures; every point is kept in " << journal->path()
-                << "\nregion: write the report again with the same command and --resume " << out << "\n";
-      return 130;
+      return reportInterrupted(f.output, "region: interrupted (Ctrl-C) while rendering the figures; every point is kept in " +
+                                             journal->path() + "\nregion: write the report again with the same command and --resume " +
+                                             out);
     }
     for (const auto& fig : figures)
       if (!fig.rendered) std::cerr << "region: " << fig.name << ": " << fig.error << "\n";

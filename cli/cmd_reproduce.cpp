@@ -27,17 +27,14 @@ int run(const ReproduceFlags& f) {
     std::cerr << "reproduce: running the 5 seed scenarios (iterative and PD) on " << options.threads << " threads\n";
   const ReproduceResult result = reproduceSeedScenarios(options);
   if (result.interrupted) {
-    std::cerr << "reproduce: interrupted; nothing written\n";
-    return 130;
+    return reportInterrupted(f.output, "reproduce: interrupted (Ctrl-C); nothing written");
   }
   nlohmann::json json = result.toJson();
   if (!out.empty()) {
     const auto figures = writeReproduceReport(result, out);
     if (interruptRequested()) {
-      std::cerr << "reproduce: interrupted while rendering the figures; the scenario JSON files and the figures "
-                   "rendered so far are in "
-                << out << "\n";
-      return 130;
+      return reportInterrupted(f.output, "reproduce: interrupted (Ctrl-C) while rendering the figures; the scenario JSON "
+                                         "files and the figures rendered so far are in " + out);
     }
     int rendered = 0;
     for (const auto& fig : figures) {

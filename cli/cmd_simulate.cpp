@@ -12,6 +12,7 @@
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
+#include "reports/interrupt.hpp"
 #include "reports/simulation_report.hpp"
 
 namespace ejtune::cli {
@@ -79,7 +80,10 @@ int run(const SimulateFlags& f) {
   const auto started = std::chrono::steady_clock::now();
   endRunOnInterrupt("simulate", f.output, "before the horizon; nothing was written");
   const SimulationResult result = simulate(plant, *controller, plant.restingState(q0), qd, options);
-  restoreInterrupt();
+  // From here Ctrl-C is a request the figure rendering checks between figures: the files written
+  // stay whole, and the run ends with exit 130 saying what is there.
+  if (!out.empty()) (void)installInterruptFlag();
+  else restoreInterrupt();
   if (f.progress.show(false))
     std::cerr << "simulate: " << result.steps << " steps in "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() << " s\n";
@@ -89,7 +93,12 @@ int run(const SimulateFlags& f) {
   if (!out.empty()) {
     result.series.writeCsv(out + "/timeseries.csv", qd);
     writeFileAtomically(out + "/summary.json", jsonText(json) + "\n");
-    for (const auto& fig : writeSimulationReport(out, result, plant, qd, "ejtune simulate " + f.arm.path))
+    const auto figures = writeSimulationReport(out, result, plant, qd, "ejtune simulate " + f.arm.path);
+    if (interruptRequested())
+      return reportInterrupted(f.output, "simulate: interrupted (Ctrl-C) while rendering the figures; timeseries.csv, "
+                                         "summary.json and the figures rendered so far are in " + out);
+    restoreInterrupt();
+    for (const auto& fig : figures)
       if (!fig.rendered) std::cerr << "simulate: " << fig.name << ": " << fig.error << "\n";
     std::cerr << "simulate: wrote " << out << "/timeseries.csv, summary.json, figures and report.html\n";
   }

@@ -42,6 +42,15 @@ void endRunOnInterrupt(const std::string& subcommand, const OutputFlags& flags, 
 
 void restoreInterrupt() { std::signal(SIGINT, SIG_DFL); }
 
+int reportInterrupted(const OutputFlags& flags, const std::string& message) {
+  std::cerr << message << "\n";
+  if (flags.json)
+    std::cout << jsonText({{"error", {{"message", message}, {"file", nullptr}, {"line", nullptr}, {"field", nullptr}}},
+                           {"exit", 130}})
+              << std::endl;
+  return 130;
+}
+
 std::string prepareOutDir(const OutputFlags& flags) {
   if (flags.out_dir.empty()) return "";
   std::error_code ec;

@@ -32,6 +32,9 @@ void emit(const OutputFlags& flags, const nlohmann::json& json, const std::strin
 /// and under --json the error object on stdout. Call restoreInterrupt() before writing results.
 void endRunOnInterrupt(const std::string& subcommand, const OutputFlags& flags, const std::string& what);
 void restoreInterrupt();
+/// A run that stopped on Ctrl-C at one of its checks: `message` on stderr and, under --json, the
+/// error object {"error": {"message": ..}, "exit": 130} on stdout. Returns 130.
+int reportInterrupted(const OutputFlags& flags, const std::string& message);
 
 /// Creates --out DIR (and parents) once all input has been checked; returns it ("" if none).
 std::string prepareOutDir(const OutputFlags& flags);
