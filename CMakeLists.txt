@@ -51,7 +51,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # GCC 12
 
 # AddressSanitizer + UndefinedBehaviorSanitizer over everything (ejtune, plug-ins, tests): for
 # scripts/sanitize.sh, which builds in build-sanitize/ and runs the suite with the suppressions
-# in tests/sanitize/. Not part of .ci/run (a full build takes about an hour on two cores).
+# in tests/sanitize/. Not part of .ci/run (on two cores: a 30-minute build, an hour of tests).
 option(EJTUNE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(EJTUNE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

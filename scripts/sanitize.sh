@@ -2,7 +2,7 @@
 # The suite under AddressSanitizer + UndefinedBehaviorSanitizer (issue 15): configures
 # build-sanitize/ with -DEJTUNE_SANITIZE=ON, builds, and runs ctest there with the UBSan
 # suppression file for CGAL's arrangement downcasts (tests/sanitize/ubsan.supp says why).
-# Not part of .ci/run: the whole build takes about an hour on two cores.
+# Not part of .ci/run: on two cores the build takes about 30 minutes and the suite about an hour.
 #
 # Usage: scripts/sanitize.sh [CTEST ARGS...]
 #   scripts/sanitize.sh                          # everything

@@ -29,17 +29,18 @@ check() {  # NAME RANKS ARGS...
     "$WORK/$name-mpi.json" "$ranks" || fail "$name: ranks"
   [[ -s "$WORK/$name/gains.yaml" ]] || fail "$name: rank 0 wrote no gains.yaml"
 }
-# A CPU budget far beyond what the evaluations take: the evaluations alone end stage 2.
-check nominal 2 --stiffness 2100,4500,1500 --evaluations 40 --time-budget 1000
 # Stage 1's Ipopt runs have a CPU-time guard beside their iteration limit (stage1_ipopt.cpp): a
 # sanitizer build runs several times slower, the guard can cut the two runs at different points
-# (seen: 2459 against 2391 surrogate evaluations), and their results need not be equal; there the
-# robust case is checked for running, ranks and gains.yaml only.
+# (seen: 2459 against 2391 surrogate evaluations, robust; 2430 against 2327, nominal), and their
+# results need not be equal; there each case is checked for running, ranks and gains.yaml only.
+LOOSE=""
 if ldd "$EJTUNE" 2> /dev/null | grep libasan > /dev/null; then  # not grep -q: SIGPIPE + pipefail
   LOOSE=1
-  echo "note: a sanitizer build: robust one-process equality not asserted (stage 1's CPU guard can bind)"
+  echo "note: a sanitizer build: one-process equality not asserted (stage 1's CPU guard can bind)"
 fi
-LOOSE="${LOOSE:-}" check robust 3 --stiffness 2100,4500,1500 --payload 0:3 --stiffness-tolerance 0.15 --evaluations 30 --time-budget 1000 \
+# A CPU budget far beyond what the evaluations take: the evaluations alone end stage 2.
+check nominal 2 --stiffness 2100,4500,1500 --evaluations 40 --time-budget 1000
+check robust 3 --stiffness 2100,4500,1500 --payload 0:3 --stiffness-tolerance 0.15 --evaluations 30 --time-budget 1000 \
   --tuning-plants 3 --plants 3 --holdout 2
 
 # Ctrl-C to mpirun during stage 2: mpirun sends SIGTERM to every rank and SIGKILL a second later.
