@@ -95,6 +95,10 @@ endfunction()
 ejtune_layer(ejtune_model model)
 if(EJTUNE_SANITIZE)  # instrumented libraries need the sanitizers' runtimes in whatever links them
   target_link_options(ejtune_model INTERFACE -fsanitize=address,undefined)
+  # ... and an installed consumer must compile with them too: Eigen allocates differently under
+  # ASan (Memory.h: no EIGEN_MALLOC_ALREADY_ALIGNED), so an inline destructor compiled without it
+  # frees what the library allocated with the wrong call (seen in install.package).
+  target_compile_options(ejtune_model INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
 endif()
 # yaml-cpp: the static archive in the build (see above); an installed package links the
 # consumer's yaml-cpp target (ejtuneConfig.cmake finds it).
