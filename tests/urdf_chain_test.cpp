@@ -220,6 +220,9 @@ TEST(UrdfChain, ErrorsNameTheLineAndTheFieldOfTheElementAtFault) {
       {head + joint + "  <link name=\"b\">\n    <inertial><mass value=\"2\"/>\n"
                       "      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"NaN\" iyz=\"0\" izz=\"1\"/></inertial>\n  </link>\n</robot>\n",
        "<inertia ixx", "link[b].inertial.inertia.iyy"},
+      {head + joint + "  <link name=\"b\">\n    <inertial><mass value=\"2\"/>\n"
+                      "      <inertia ixx=\"inf\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>\n  </link>\n</robot>\n",
+       "<inertia ixx", "link[b].inertial.inertia.ixx"},
       // A number out of double's range, and a negative effort limit: the attribute, on its line.
       {head + "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n"
               "    <origin xyz=\"0 1e400 0\"/>\n    <limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>\n"

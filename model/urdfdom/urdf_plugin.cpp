@@ -104,7 +104,8 @@ struct NumericAttribute {
   bool non_negative;
 };
 constexpr NumericAttribute kNumeric[] = {
-    {"mass", "value", false},  // a negative mass: the chain builder says so, on the <link>     {"inertia", "ixx", false},     {"inertia", "ixy", false},
+    // A negative mass is not refused here: the chain builder says so, on the <link>.
+    {"mass", "value", false},    {"inertia", "ixx", false},     {"inertia", "ixy", false},
     {"inertia", "ixz", false},   {"inertia", "iyy", false},     {"inertia", "iyz", false},
     {"inertia", "izz", false},   {"origin", "xyz", false},      {"origin", "rpy", false},
     {"axis", "xyz", false},      {"limit", "lower", false},     {"limit", "upper", false},
