@@ -25,18 +25,18 @@ void emit(const OutputFlags& flags, const nlohmann::json& json, const std::strin
     std::cout << text << std::endl;
 }
 
+// The error object of an interrupted run (issue 15): {"error": {message, no file/line/field}, "exit": 130}.
+namespace {
+nlohmann::json interruptedJson(const std::string& message) {
+  return {{"error", {{"message", message}, {"file", nullptr}, {"line", nullptr}, {"field", nullptr}}}, {"exit", 130}};
+}
+}  // namespace
+
 void endRunOnInterrupt(const std::string& subcommand, const OutputFlags& flags, const std::string& what) {
   // The handler may only write fixed text: both strings are made now and live as long as the process.
   static std::string message, json;
   message = "\n" + subcommand + ": interrupted (Ctrl-C) " + what + "\n";
-  json = flags.json ? jsonText({{"error",
-                                 {{"message", subcommand + ": interrupted (Ctrl-C) " + what},
-                                  {"file", nullptr},
-                                  {"line", nullptr},
-                                  {"field", nullptr}}},
-                                {"exit", 130}}) +
-                          "\n"
-                    : "";
+  json = flags.json ? jsonText(interruptedJson(subcommand + ": interrupted (Ctrl-C) " + what)) + "\n" : "";
   installInterruptExit(message.c_str(), json.c_str());
 }
 
@@ -44,10 +44,7 @@ void restoreInterrupt() { std::signal(SIGINT, SIG_DFL); }
 
 int reportInterrupted(const OutputFlags& flags, const std::string& message) {
   std::cerr << message << "\n";
-  if (flags.json)
-    std::cout << jsonText({{"error", {{"message", message}, {"file", nullptr}, {"line", nullptr}, {"field", nullptr}}},
-                           {"exit", 130}})
-              << std::endl;
+  if (flags.json) std::cout << jsonText(interruptedJson(message)) << std::endl;
   return 130;
 }
 
