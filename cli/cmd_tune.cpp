@@ -101,7 +101,12 @@ int run(const TuneFlags& f) {
                                                     " scenarios (each is simulated for every candidate); verify takes more");
   if (f.evaluations < 1) throw InputError("--evaluations", 0, "--evaluations", "must be at least 1");
   options.stage2_evaluations = f.evaluations;
+  // --time-budget is the search's CPU guard: stage 2's, and stage 1's Ipopt guard in the same
+  // proportion (3 s to 56 s by default), so that a slower machine or build given a larger budget
+  // stops on the evaluation and iteration limits, and finds the same gains.
+  const double default_budget = options.stage2_cpu_seconds;
   options.stage2_cpu_seconds = positiveScalarFlag(f.time_budget, "--time-budget", options.stage2_cpu_seconds);
+  options.stage1_seconds *= options.stage2_cpu_seconds / default_budget;
   options.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.max_horizon);
   options.threads = clampThreads(f.threads, "--threads");
   options.global = !f.no_global;
@@ -221,7 +226,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--threshold-range", flags->threshold_range, "velocity threshold range [rad/s] (default 1e-3:1)");
   sub->add_option("--min-dwell-range", flags->min_dwell_range, "minimum dwell range [s] (default 0.1:3)");
   sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 900)");
-  sub->add_option("--time-budget", flags->time_budget, "stage 2's budget in CPU seconds, all threads (default 56, ≈ 28 s on 2 cores)");
+  sub->add_option("--time-budget", flags->time_budget, "the search's CPU-time guard, all threads: stage 2's (default 56, ≈ 28 s on 2 cores), and stage 1's in proportion (3 s to 56)");
   sub->add_option("--duration,--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
   sub->add_option("--tuning-plants", flags->tuning_plants,

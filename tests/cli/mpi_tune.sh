@@ -22,23 +22,13 @@ check() {  # NAME RANKS ARGS...
     || fail "$name alone: $(tail -3 "$WORK/$name-one.err")"
   "${MPIRUN[@]}" -n "$ranks" "$EJTUNE" tune "$SEED" "$@" --quiet --json --out "$WORK/$name" > "$WORK/$name-mpi.json" \
     2> "$WORK/$name-mpi.err" || fail "$name under mpirun -n $ranks: $(tail -5 "$WORK/$name-mpi.err")"
-  if [[ -z "${LOOSE:-}" ]]; then
-    same_json "$WORK/$name-one.json" "$WORK/$name-mpi.json" || fail "$name: $ranks ranks differ from one process"
-  fi
+  same_json "$WORK/$name-one.json" "$WORK/$name-mpi.json" || fail "$name: $ranks ranks differ from one process"
   /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['ranks']; sys.exit(0 if r == int(sys.argv[2]) else f'ranks {r}')" \
     "$WORK/$name-mpi.json" "$ranks" || fail "$name: ranks"
   [[ -s "$WORK/$name/gains.yaml" ]] || fail "$name: rank 0 wrote no gains.yaml"
 }
-# Stage 1's Ipopt runs have a CPU-time guard beside their iteration limit (stage1_ipopt.cpp): a
-# sanitizer build runs several times slower, the guard can cut the two runs at different points
-# (seen: 2459 against 2391 surrogate evaluations, robust; 2430 against 2327, nominal), and their
-# results need not be equal; there each case is checked for running, ranks and gains.yaml only.
-LOOSE=""
-if ldd "$EJTUNE" 2> /dev/null | grep libasan > /dev/null; then  # not grep -q: SIGPIPE + pipefail
-  LOOSE=1
-  echo "note: a sanitizer build: one-process equality not asserted (stage 1's CPU guard can bind)"
-fi
-# A CPU budget far beyond what the evaluations take: the evaluations alone end stage 2.
+# A CPU budget far beyond what the evaluations take (stage 1's Ipopt guard grows with it): the
+# evaluation and iteration limits alone end the search, in a sanitizer build too.
 check nominal 2 --stiffness 2100,4500,1500 --evaluations 40 --time-budget 1000
 check robust 3 --stiffness 2100,4500,1500 --payload 0:3 --stiffness-tolerance 0.15 --evaluations 30 --time-budget 1000 \
   --tuning-plants 3 --plants 3 --holdout 2

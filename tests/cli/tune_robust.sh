@@ -17,9 +17,11 @@ work="$(mktemp -d "${TMPDIR:-/tmp}/tune_robust.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
 K=2100,4500,1500
 
-# Stage 2 stops at its evaluation budget, or at its CPU-time guard (56 s) if that comes first. A
-# sanitizer build runs several times slower: there the guard is raised so that the evaluations
-# end stage 2, as they do in the Release build (under ASan the default guard gave 15.9 s below).
+# The search stops at its evaluation and iteration limits, or at its CPU-time guard (--time-budget:
+# 56 s for stage 2, 3 s for stage 1's Ipopt runs) if that comes first. A sanitizer build runs
+# several times slower: there the guard is raised so that the limits end the search, as they do in
+# the Release build, and the gains are the same (under ASan the default guard gave slower gains:
+# SciPy's worst t_c 15.9 s; raising stage 2's guard alone, no convergence within 15 s on the corner).
 guard=()
 if ldd "$ejtune" 2> /dev/null | grep libasan > /dev/null; then guard=(--time-budget 600); fi  # not grep -q: pipefail
 "$ejtune" tune "$arm" --stiffness $K --payload 0:3 --stiffness-tolerance 0.15 --quiet --json "${guard[@]}" \
