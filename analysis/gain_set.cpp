@@ -10,6 +10,7 @@
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
 #include "model/output_file.hpp"
+#include "model/yaml_document.hpp"
 
 namespace ejtune {
 
@@ -39,13 +40,7 @@ Eigen::VectorXd readVector(const YAML::Node& node, const std::string& path,
 
 GainSet readGainSet(const std::string& path, int n) {
   const std::string text = readInputFile(path, "--gains", "gains file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, "",
-                     "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
-  }
+  const YAML::Node root = loadYamlDocument(text, path, "gains file");
   if (!root.IsMap()) throw InputError(path, 1, "", "a gains file must be a YAML mapping");
   const std::set<std::string> allowed = {"kp", "kd", "beta", "gamma", "trigger", "period",
                                          "threshold", "min_dwell", "ramp", "ramp_speed", "arm", "stiffness", "mode"};
@@ -99,6 +94,19 @@ GainSet readGainSet(const std::string& path, int n) {
     for (int i = 0; i < n; ++i)
       if (!(set.ramp_speed[i] > 0.0) || !std::isfinite(set.ramp_speed[i]))
         throw InputError(path, root["ramp_speed"].Mark().line + 1, "ramp_speed[" + std::to_string(i) + "]",
+                         "must be positive and finite");
+  }
+  // What a tune.json says beside its gains, allowed so that one can be pasted in: not used,
+  // but checked, so that a typo there is not taken for information.
+  if (root["arm"] && !root["arm"].IsScalar())
+    throw InputError(path, root["arm"].Mark().line + 1, "arm", "must be the arm's name (a string)");
+  if (root["mode"] && !(root["mode"].IsScalar() && (root["mode"].Scalar() == "strict" || root["mode"].Scalar() == "relaxed")))
+    throw InputError(path, root["mode"].Mark().line + 1, "mode", "must be strict or relaxed");
+  if (root["stiffness"]) {
+    const Eigen::VectorXd stiffness = readVector(root["stiffness"], path, "stiffness", n);
+    for (int i = 0; i < n; ++i)
+      if (!(stiffness[i] > 0.0) || !std::isfinite(stiffness[i]))
+        throw InputError(path, root["stiffness"].Mark().line + 1, "stiffness[" + std::to_string(i) + "]",
                          "must be positive and finite");
   }
   return set;

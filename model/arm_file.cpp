@@ -11,6 +11,7 @@
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
 #include "model/urdf_chain.hpp"
+#include "model/yaml_document.hpp"
 #include "model/yaml_reader.hpp"
 
 namespace ejtune {
@@ -95,13 +96,7 @@ void readJoints(const Reader& r, const YAML::Node& joints, int n, Arm& arm) {
 
 Arm parseArmYaml(const std::string& text, const std::string& path) {
   const Reader r(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path, e.mark.line + 1, "",
-                     "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
-  }
+  const YAML::Node root = loadYamlDocument(text, path, "arm file");
   if (!root.IsMap()) throw InputError(path, 1, "", "an arm file must be a YAML mapping (SPEC §9)");
   r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints", "uncertainty"});
 

@@ -9,6 +9,7 @@
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
+#include "model/yaml_document.hpp"
 #include "model/output_file.hpp"
 
 namespace ejtune {
@@ -41,13 +42,7 @@ double unitDraw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) 
 
 std::vector<Scenario> readScenarioFile(const std::string& path, int n) {
   const std::string text = readInputFile(path, "--scenarios", "scenario file");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, "",
-                     "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
-  }
+  const YAML::Node root = loadYamlDocument(text, path, "scenario file");
   if (!root.IsSequence() || root.size() == 0)
     throw InputError(path, root.Mark().line + 1, "", "a scenario file is a non-empty list of {q0, qd}");
   if (root.size() > static_cast<std::size_t>(kMaxScenarios))

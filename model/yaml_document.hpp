@@ -1,0 +1,22 @@
+// One YAML input document (arm, gains and scenario files): parsed with yaml-cpp, which accepts
+// more than an input should be allowed to say. Here a second document ("---" and more text) and a
+// key repeated in any mapping (yaml-cpp keeps one of the values, silently) are InputErrors, like
+// syntax errors: the message names the file and the line.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+namespace ejtune {
+
+/// The nodes one document may expand to (aliases can multiply a short text): beyond this the
+/// file is refused, not walked.
+inline constexpr long kMaxYamlNodes = 2'000'000;
+
+/// `text` read from `path` as a single YAML document (a null node when it is empty). `kind`
+/// says what the file is for ("gains file"). Throws InputError for syntax errors, more than one
+/// document, a repeated key, or more than kMaxYamlNodes nodes.
+YAML::Node loadYamlDocument(const std::string& text, const std::string& path, const std::string& kind);
+
+}  // namespace ejtune

@@ -1,0 +1,84 @@
+// One YAML input document (model/yaml_document.hpp): what yaml-cpp lets through silently — a key
+// given twice, a second document — is an InputError at the line where it happens; aliases that
+// multiply a short text are refused by count, not walked for ever.
+#include "model/yaml_document.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "model/input_error.hpp"
+
+namespace {
+
+using ejtune::InputError;
+using ejtune::loadYamlDocument;
+
+struct Refusal {
+  int line;
+  std::string field, what;
+};
+
+Refusal refusal(const std::string& text) {
+  try {
+    loadYamlDocument(text, "in.yaml", "test file");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "in.yaml");
+    return {e.line(), e.field(), e.what()};
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return {};
+}
+
+TEST(YamlDocument, OneDocumentIsReturnedAsParsed) {
+  const YAML::Node root = loadYamlDocument("---\na: 1\nb: [2, 3]\n...\n", "in.yaml", "test file");
+  ASSERT_TRUE(root.IsMap());
+  EXPECT_EQ(root["a"].as<int>(), 1);
+  EXPECT_EQ(root["b"].size(), 2u);
+  EXPECT_TRUE(loadYamlDocument("", "in.yaml", "test file").IsNull());
+  EXPECT_TRUE(loadYamlDocument("# only a comment\n", "in.yaml", "test file").IsNull());
+}
+
+TEST(YamlDocument, ARepeatedKeyAtAnyDepthIsRefusedAtItsSecondLine) {
+  Refusal r = refusal("a: 1\nb: 2\na: 3\n");
+  EXPECT_EQ(r.line, 3);
+  EXPECT_EQ(r.field, "a");
+  EXPECT_NE(r.what.find("duplicate key"), std::string::npos) << r.what;
+  // Inside a list of mappings, on line 4; a flow mapping on line 2.
+  r = refusal("list:\n  - {x: 1}\n  - x: 1\n    x: 2\n");
+  EXPECT_EQ(r.line, 4);
+  EXPECT_EQ(r.field, "x");
+  r = refusal("top:\n  inner: {k: 1, j: 2, k: 3}\n");
+  EXPECT_EQ(r.line, 2);
+  EXPECT_EQ(r.field, "k");
+  // The same key in two different mappings is not a repetition.
+  EXPECT_NO_THROW(loadYamlDocument("a: {k: 1}\nb: {k: 2}\n", "in.yaml", "test file"));
+}
+
+TEST(YamlDocument, ASecondDocumentIsRefusedWhereItStarts) {
+  const Refusal r = refusal("a: 1\n---\nb: 2\n");
+  EXPECT_EQ(r.line, 3);
+  EXPECT_NE(r.what.find("a test file is one document"), std::string::npos) << r.what;
+}
+
+TEST(YamlDocument, SyntaxErrorsSayTheLineIsTheParsersBest) {
+  const Refusal r = refusal("a: 1\nb: [2\n");
+  EXPECT_GE(r.line, 2);
+  EXPECT_EQ(r.field, "");
+  EXPECT_NE(r.what.find("as close as the parser gets"), std::string::npos) << r.what;
+}
+
+TEST(YamlDocument, AliasesThatMultiplyAreRefusedByCount) {
+  // Ten levels of ten aliases each: 10^10 nodes if walked, a few hundred bytes of text.
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level <= 10; ++level) {
+    const std::string prev = "*l" + std::to_string(level - 1);
+    text += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " [";
+    for (int k = 0; k < 10; ++k) text += (k ? ", " : "") + prev;
+    text += "]\n";
+  }
+  const Refusal r = refusal(text);
+  EXPECT_NE(r.what.find("more than " + std::to_string(ejtune::kMaxYamlNodes) + " nodes"), std::string::npos) << r.what;
+}
+
+}  // namespace
