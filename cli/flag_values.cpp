@@ -7,6 +7,7 @@ namespace ejtune::cli {
 void refuseFlagsAsValues(CLI::App* sub) {
   const CLI::Validator not_a_flag(
       [](std::string& value) -> std::string {
+        if (value.empty()) return "an empty value: give the option a value, or leave the option out";
         // "--json", "--out": a flag's name. "---1" stays a value (an expression with signs).
         if (value.size() > 2 && value.compare(0, 2, "--") == 0 && std::isalpha(static_cast<unsigned char>(value[2])))
           return "the value '" + (value.size() > 40 ? value.substr(0, 40) + "..." : value) +
