@@ -231,6 +231,16 @@ TEST(UrdfChain, ErrorsNameTheLineAndTheFieldOfTheElementAtFault) {
       {head + "  <joint name=\"j\" type=\"revolute\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n"
               "    <limit lower=\"-1\" upper=\"1\" effort=\"-1\" velocity=\"1\"/>\n  </joint>\n  <link name=\"b\"/>\n</robot>\n",
        "<limit lower", "joint[j].limit.effort"},
+      // Joints that do not form a tree (urdfdom's links would own each other and never be freed,
+      // found by libFuzzer): the joint that closes the loop, on its line.
+      {head + "  <joint name=\"j\" type=\"fixed\">\n    <parent link=\"a\"/>\n    <child link=\"a\"/>\n  </joint>\n</robot>\n",
+       "<joint name=\"j\"", "joint[j]"},
+      {head + joint + "  <link name=\"b\"/>\n  <joint name=\"k\" type=\"fixed\">\n    <parent link=\"b\"/>\n"
+                      "    <child link=\"a\"/>\n  </joint>\n</robot>\n",
+       "<joint name=\"k\"", "joint[k]"},
+      {head + joint + "  <link name=\"b\"/>\n  <link name=\"c\"/>\n  <joint name=\"k\" type=\"fixed\">\n"
+                      "    <parent link=\"c\"/>\n    <child link=\"b\"/>\n  </joint>\n</robot>\n",
+       "<joint name=\"k\"", "joint[k]"},
       // Malformed XML: the line TinyXML stops at.
       {head + joint + "  <link name=\"b\">\n</robot>\n", "</robot>", "xml"},
   };

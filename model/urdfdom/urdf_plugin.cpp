@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 #include <utility>
+#include <vector>
 
 #include "model/urdf_document.hpp"
 
@@ -143,6 +144,59 @@ bool checkNumbers(const TiXmlElement& top, const TiXmlElement& e, const std::str
   return true;
 }
 
+// The joints' parent → child links must form a tree before urdfdom sees them: a joint whose
+// child is its own parent, or a loop of joints, makes urdfdom's links own each other (shared
+// pointers in a cycle, never freed: libFuzzer found it) and is no chain anyway.
+struct JointEdge {
+  std::string joint, parent;
+  int line = 0;
+};
+
+bool checkTree(const TiXmlElement& robot, UrdfDocument& doc) {
+  std::map<std::string, JointEdge> parent_of;  // child link → the joint that carries it
+  auto fail = [&](const JointEdge& edge, const std::string& what) {
+    doc.error_line = edge.line;
+    doc.error_field = "joint[" + edge.joint + "]";
+    doc.messages = what;
+    return false;
+  };
+  for (const TiXmlElement* e = robot.FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const TiXmlElement* parent = e->FirstChildElement("parent");
+    const TiXmlElement* child = e->FirstChildElement("child");
+    const char* p = parent ? parent->Attribute("link") : nullptr;
+    const char* c = child ? child->Attribute("link") : nullptr;
+    if (!p || !c) continue;  // urdfdom says what is missing
+    const JointEdge edge{e->Attribute("name") ? e->Attribute("name") : "?", p, e->Row()};
+    if (edge.parent == c) return fail(edge, std::string("the link '") + c + "' is both its parent and its child");
+    if (const auto [at, fresh] = parent_of.emplace(c, edge); !fresh)
+      return fail(edge, std::string("the link '") + c + "' is already the child of joint '" + at->second.joint +
+                            "': a link has one parent");
+  }
+  // One parent each: walking up from any link ends at a root or comes back (a loop). Each link is
+  // walked once (linear in the joints: a URDF may have many).
+  std::map<std::string, int> state;  // 1: on the walk now, 2: known to reach a root
+  for (const auto& entry : parent_of) {
+    std::vector<std::string> walk;
+    for (std::string link = entry.first;;) {
+      int& s = state[link];
+      if (s == 2) break;
+      if (s == 1) {  // a loop through `link`: blame its joint that comes last in the file
+        const JointEdge* last = &parent_of.at(link);
+        for (std::string l = last->parent; l != link; l = parent_of.at(l).parent)
+          if (parent_of.at(l).line > last->line) last = &parent_of.at(l);
+        return fail(*last, "its links form a loop through the link '" + link + "': a chain is a tree");
+      }
+      s = 1;
+      walk.push_back(link);
+      const auto up = parent_of.find(link);
+      if (up == parent_of.end()) break;
+      link = up->second.parent;
+    }
+    for (const auto& link : walk) state[link] = 2;
+  }
+  return true;
+}
+
 bool readLines(const std::string& text, UrdfDocument& doc, XmlLines& lines) {
   TiXmlDocument xml;
   xml.Parse(text.c_str());
@@ -163,7 +217,7 @@ bool readLines(const std::string& text, UrdfDocument& doc, XmlLines& lines) {
     if (e->ValueStr() == "joint") lines.joints.emplace(name, e->Row());
     if ((e->ValueStr() == "link" || e->ValueStr() == "joint") && !checkNumbers(*e, *e, "", doc)) return false;
   }
-  return true;
+  return checkTree(*robot, doc);
 }
 
 // urdfdom names what it rejects in brackets ("Joint [j1] is of type PRISMATIC without limits",
