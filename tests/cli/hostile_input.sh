@@ -54,6 +54,30 @@ expect_bad "scenario entry is a list" "entry-list.yaml:1" "each scenario is a ma
 printf -- '- {[q0]: [0, 0, 0], qd: [0, 0, 0]}\n' > "$WORK/scenario-key.yaml"
 expect_bad "scenario key is a list" "scenario-key.yaml:1" "keys must be q0 or qd" -- \
   verify "$SEED" "${GAINS[@]}" --scenarios "$WORK/scenario-key.yaml"
+# A repeated key (yaml-cpp would keep one value, silently), a second document, metadata keys that
+# are checked though unused: the file, the line of the offending key or document, the field.
+printf 'kp: 600\nkd: 200\nbeta: 0.47\nkp: 900\n' > "$WORK/gains-twice.yaml"
+expect_bad "gains kp given twice" "gains-twice.yaml:4: field 'kp'" "duplicate key" -- \
+  simulate "$SEED" --gains "$WORK/gains-twice.yaml" "${RUN[@]}"
+printf 'kp: 600\nkd: 200\nbeta: 0.47\n---\nkp: 900\n' > "$WORK/gains-two-docs.yaml"
+expect_bad "gains file with a second document" "gains-two-docs.yaml:5" "second YAML document" -- \
+  simulate "$SEED" --gains "$WORK/gains-two-docs.yaml" "${RUN[@]}"
+printf 'kp: 600\nkd: 200\nbeta: 0.47\nmode: strickt\n' > "$WORK/gains-mode.yaml"
+expect_bad "gains mode misspelt" "gains-mode.yaml:4: field 'mode'" "strict or relaxed" -- \
+  simulate "$SEED" --gains "$WORK/gains-mode.yaml" "${RUN[@]}"
+printf 'kp: 600\nkd: 200\nbeta: 0.47\narm: seed\nstiffness: [2100, 4500]\n' > "$WORK/gains-stiffness.yaml"
+expect_bad "gains stiffness of 2 for 3 joints" "gains-stiffness.yaml:5: field 'stiffness'" "list of 3" -- \
+  simulate "$SEED" --gains "$WORK/gains-stiffness.yaml" "${RUN[@]}"
+printf 'kp: 600\nkd: 200\nbeta: 0.47\narm: [seed]\n' > "$WORK/gains-arm.yaml"
+expect_bad "gains arm is a list" "gains-arm.yaml:4: field 'arm'" -- simulate "$SEED" --gains "$WORK/gains-arm.yaml" "${RUN[@]}"
+printf -- '- {q0: [0, 0, 0], qd: [0.1, 0, 0], qd: [0.2, 0, 0]}\n' > "$WORK/scenario-twice.yaml"
+expect_bad "scenario qd given twice" "scenario-twice.yaml:1: field 'qd'" "duplicate key" -- \
+  verify "$SEED" "${GAINS[@]}" --scenarios "$WORK/scenario-twice.yaml"
+{ cat "$SEED"; printf -- '---\nname: other\n'; } > "$WORK/arm-two-docs.yaml"
+expect_bad "arm file with a second document" "arm-two-docs.yaml:" "second YAML document" -- alpha "$WORK/arm-two-docs.yaml"
+printf 'name: a\njoints:\n  stiffness: [100]\n  rotor_inertia: [1]\nlinks:\n  - {length: 1, mass: 1, mass: 2}\n' \
+  > "$WORK/arm-mass-twice.yaml"
+expect_bad "arm link mass given twice" "arm-mass-twice.yaml:6: field 'mass'" "duplicate key" -- alpha "$WORK/arm-mass-twice.yaml"
 
 # --- URDF: a device, deep nesting (a recursive XML reader's stack), 200 000 links.
 urdf_arm() {  # urdf_arm NAME URDF: an arm file for URDF, in WORK
@@ -96,6 +120,10 @@ expect_bad "--trigger either --period 1e-9" "--period" -- simulate "$SEED" "${GA
   --period 1e-9
 expect_bad "--out swallowing --json" "is a flag" -- simulate "$SEED" "${GAINS[@]}" "${RUN[@]}" --out --json
 expect_bad "--kp swallowing --kd" "is a flag" -- check "$SEED" --kp --kd 200 --beta 0.47
+# An empty value (an unset shell variable) is not "not given": the default would be run silently.
+expect_bad "--period ''" "--period" "an empty value" -- simulate "$SEED" "${GAINS[@]}" "${RUN[@]}" --period ""
+expect_bad "--kp ''" "--kp" "an empty value" -- check "$SEED" --kp "" --kd 200 --beta 0.47
+expect_bad "--samples ''" "--samples" "an empty value" -- alpha "$SEED" --samples ""
 expect_bad "--stiffness 1e308" "--stiffness" "at most 1e9" -- tune "$SEED" --stiffness 1e308
 expect_bad "tune --random 100000" "--random" "at most 100" -- tune "$SEED" --random 100000
 expect_bad "tune --holdout 1000" "--holdout" "at most 100" -- tune "$SEED" --holdout 1000
