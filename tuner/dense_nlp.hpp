@@ -29,6 +29,8 @@ class DenseNlp {
   virtual void constraintValues(const double* x, double* g) = 0;
   /// ∂g/∂x, row-major constraints() × variables().
   virtual void jacobian(const double* x, double* values) = 0;
+  /// Asked after every iteration: false stops Ipopt there (Ctrl-C), its best point so far kept.
+  virtual bool keepGoing() { return true; }
 };
 
 struct IpoptSettings {
@@ -50,7 +52,7 @@ struct IpoptOutcome {
 IpoptOutcome solveWithIpopt(DenseNlp& nlp, const IpoptSettings& settings);
 
 /// The plug-in's entry point `ejtune_ipopt_solve` and its interface version (checked on loading).
-inline constexpr int kIpoptPluginVersion = 1;
+inline constexpr int kIpoptPluginVersion = 2;  // 2: DenseNlp::keepGoing
 using IpoptPluginSolve = void (*)(DenseNlp&, const IpoptSettings&, IpoptOutcome&);
 
 }  // namespace ejtune

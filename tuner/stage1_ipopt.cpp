@@ -110,6 +110,8 @@ class Stage1Nlp final : public DenseNlp {
     return false;
   }
 
+  bool keepGoing() override { return !(o_.cancel && o_.cancel->load()); }
+
   /// The best feasible point Ipopt evaluated (empty if none).
   const std::vector<double>& bestPoint() const { return best_point_; }
   double bestValue() const { return best_value_; }  ///< the objective there
@@ -285,6 +287,7 @@ Stage1Result runStage1(const Surrogate& surrogate, const Stage1Options& options)
   auto starts = startPoints(surrogate, options, std::max(1, options.starts), result.evaluations);
   double best = std::numeric_limits<double>::infinity();
   for (const auto& x0 : starts) {
+    if (options.cancel && options.cancel->load()) break;  // Ctrl-C: the runs so far are the result
     Stage1Nlp nlp(surrogate, options, x0);
     IpoptSettings settings;
     settings.max_iterations = options.max_iterations;

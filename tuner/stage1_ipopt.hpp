@@ -10,6 +10,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ struct Stage1Options {
   int max_iterations = 50;          ///< per Ipopt run
   double max_seconds = 3.0;         ///< all runs together (CPU); a guard at 3× this stops a run
   bool progress = false;
+  const std::atomic<bool>* cancel = nullptr;  ///< set (Ctrl-C): the run stops after its iteration, no new run starts
 };
 
 struct Stage1Result {

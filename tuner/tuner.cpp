@@ -193,6 +193,7 @@ Candidate stage1Step(const Arm& arm, const Eigen::VectorXd& K_conditions, const 
   s1.starts = options.stage1_starts;
   s1.max_seconds = options.stage1_seconds;
   s1.progress = options.progress;
+  s1.cancel = options.cancel;
   const Candidate probe = fallbackCandidate(arm, bounds);
   surrogate.keepWorst({probe.kp_over_beta, probe.kd, probe.trigger.period, probe.ramp}, kSurrogateScenarios);
   result.stage1 = runStage1(surrogate, s1);

@@ -17,6 +17,11 @@ class Adapter final : public Ipopt::TNLP {
  public:
   Adapter(ejtune::DenseNlp& nlp, ejtune::IpoptOutcome& outcome) : nlp_(nlp), outcome_(outcome) {}
 
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    return nlp_.keepGoing();
+  }
+
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
     n = nlp_.variables();
     m = nlp_.constraints();
@@ -63,6 +68,7 @@ class Adapter final : public Ipopt::TNLP {
       case Ipopt::SUCCESS: return "success";
       case Ipopt::MAXITER_EXCEEDED: return "maximum iterations";
       case Ipopt::CPUTIME_EXCEEDED: return "time limit";
+      case Ipopt::USER_REQUESTED_STOP: return "stopped (interrupted)";
       case Ipopt::STOP_AT_TINY_STEP: return "tiny step";
       case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "acceptable point";
       case Ipopt::LOCAL_INFEASIBILITY: return "locally infeasible";
