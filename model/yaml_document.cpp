@@ -1,6 +1,9 @@
 #include "model/yaml_document.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <set>
+#include <sstream>
 #include <vector>
 
 #include "model/input_error.hpp"
@@ -8,6 +11,20 @@
 namespace ejtune {
 
 namespace {
+
+// Where each document starts, from the parser's events (nothing else is kept).
+struct DocumentStarts final : YAML::EventHandler {
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 int lineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
@@ -41,19 +58,37 @@ void rejectRepeatedKeys(const YAML::Node& root, const std::string& path) {
 }  // namespace
 
 YAML::Node loadYamlDocument(const std::string& text, const std::string& path, const std::string& kind) {
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, "",
                      "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
   }
-  if (documents.empty()) return YAML::Node();
-  if (documents.size() > 1)
-    throw InputError(path, lineOf(documents[1]), "",
+  // YAML::Load reads the first document only; the parser's events show what follows. Not
+  // YAML::LoadAll: where the parser cannot go on (a stray ',' at the top) it starts empty documents
+  // at the same place for ever (yaml-cpp 0.7, found by libFuzzer). At most three are asked for.
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  try {
+    while (starts.marks.size() < 3 && parser.HandleNextDocument(starts)) {
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(path, e.mark.line + 1, "",
+                     "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
+  }
+  const auto& marks = starts.marks;
+  for (std::size_t k = 1; k < marks.size(); ++k)
+    if (marks[k].pos == marks[k - 1].pos)
+      throw InputError(path, marks[k].line + 1, "",
+                       "not valid YAML: the parser cannot read on from here (a stray ',' or the like; no field: "
+                       "the line is as close as it gets)");
+  if (marks.size() > 1)
+    throw InputError(path, marks[1].line + 1, "",
                      "a second YAML document ('---' and what follows): a " + kind + " is one document");
-  rejectRepeatedKeys(documents[0], path);
-  return documents[0];
+  rejectRepeatedKeys(root, path);
+  return root;
 }
 
 }  // namespace ejtune

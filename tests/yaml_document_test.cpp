@@ -57,8 +57,19 @@ TEST(YamlDocument, ARepeatedKeyAtAnyDepthIsRefusedAtItsSecondLine) {
 
 TEST(YamlDocument, ASecondDocumentIsRefusedWhereItStarts) {
   const Refusal r = refusal("a: 1\n---\nb: 2\n");
-  EXPECT_EQ(r.line, 3);
+  EXPECT_EQ(r.line, 2);  // the "---"
   EXPECT_NE(r.what.find("a test file is one document"), std::string::npos) << r.what;
+}
+
+// yaml-cpp's YAML::Load takes "," for an empty document, and LoadAll then loops for ever on it
+// (found by libFuzzer): here it is a syntax error at its line, and the call returns.
+TEST(YamlDocument, AStrayCommaIsASyntaxErrorNotAnEmptyDocumentOrAHang) {
+  for (const auto& [text, line] : {std::pair<std::string, int>{",", 1}, {",\xc1", 1}, {"[1, 2]\n,\n", 2}}) {
+    SCOPED_TRACE(text);
+    const Refusal r = refusal(text);
+    EXPECT_EQ(r.line, line);
+    EXPECT_NE(r.what.find("cannot read on"), std::string::npos) << r.what;
+  }
 }
 
 TEST(YamlDocument, SyntaxErrorsSayTheLineIsTheParsersBest) {

@@ -60,7 +60,7 @@ printf 'kp: 600\nkd: 200\nbeta: 0.47\nkp: 900\n' > "$WORK/gains-twice.yaml"
 expect_bad "gains kp given twice" "gains-twice.yaml:4: field 'kp'" "duplicate key" -- \
   simulate "$SEED" --gains "$WORK/gains-twice.yaml" "${RUN[@]}"
 printf 'kp: 600\nkd: 200\nbeta: 0.47\n---\nkp: 900\n' > "$WORK/gains-two-docs.yaml"
-expect_bad "gains file with a second document" "gains-two-docs.yaml:5" "second YAML document" -- \
+expect_bad "gains file with a second document" "gains-two-docs.yaml:4" "second YAML document" -- \
   simulate "$SEED" --gains "$WORK/gains-two-docs.yaml" "${RUN[@]}"
 printf 'kp: 600\nkd: 200\nbeta: 0.47\nmode: strickt\n' > "$WORK/gains-mode.yaml"
 expect_bad "gains mode misspelt" "gains-mode.yaml:4: field 'mode'" "strict or relaxed" -- \
