@@ -117,7 +117,14 @@ int main(int argc, char** argv) {
     return reportError(plain(e.what()), kInternalError, jsonRequested(argc, argv), "");
   }
   std::string failure;
-  const int status = runCommandLine(argc, argv, failure);
+  int status = runCommandLine(argc, argv, failure);
+  // What went to stdout must have arrived: a full device or a closed pipe is a failed write
+  // (SPEC: no silent failure), said on stderr since stdout is what failed.
+  std::cout.flush();
+  if (!std::cout && status != kBadInput) {
+    std::cerr << "ejtune: could not write the result to standard output (a full device or a closed pipe?)\n";
+    if (status == kSuccess) status = kInternalError, failure = "could not write to standard output";
+  }
   ejtune::endRankRun(status, failure);
   return status;
 }

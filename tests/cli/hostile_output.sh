@@ -52,4 +52,16 @@ expect_json "tune, failed write: one JSON object, exit" 'j["exit"]' 1
 expect_json "tune, failed write: the file named" '"tune-full/" in j["error"]["file"]' True
 grep -qF "wrote" "$WORK/stderr" && fail "tune said 'wrote' after a failed write"
 
+# stdout itself on a full device: the result did not arrive, so not exit 0 (as text and as JSON;
+# a usage error stays exit 2).
+for json in "" --json; do
+  timeout 60 "$EJTUNE" alpha "$SEED" --samples 100 $json > /dev/full 2> "$WORK/stderr"
+  rc=$?
+  [[ $rc -eq 1 ]] || fail "alpha $json > /dev/full exited $rc (want 1)"
+  grep -qF "standard output" "$WORK/stderr" || fail "alpha $json > /dev/full: no message: $(cat "$WORK/stderr")"
+done
+timeout 60 "$EJTUNE" alpha "$WORK/no-such.yaml" --json > /dev/full 2> /dev/null
+rc=$?
+[[ $rc -eq 2 ]] || fail "a bad arm with stdout on /dev/full exited $rc (want 2)"
+
 finish
