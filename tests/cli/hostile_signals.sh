@@ -36,10 +36,15 @@ else
 fi
 
 # verify writes nothing until it ends: Ctrl-C ends it at once, the same way.
-"$EJTUNE" verify "$SRC/arms/seed-3r.yaml" --kp 600,500,400 --kd 200 --beta 0.47 --random 500 --threads 1 --json \
-  --out "$WORK/verify" > "$WORK/stdout" 2> "$WORK/stderr" &
+# 1000 scenarios take seconds; Ctrl-C once the first ten are reported (--progress), not after a
+# fixed sleep (a fast machine had finished all 500 of an earlier version within it).
+"$EJTUNE" verify "$SRC/arms/seed-3r.yaml" --kp 600,500,400 --kd 200 --beta 0.47 --random 1000 --threads 1 --json \
+  --progress --out "$WORK/verify" > "$WORK/stdout" 2> "$WORK/stderr" &
 pid=$!
-sleep 2
+for _ in $(seq 1 600); do
+  [[ $(grep -c "^verify: q0" "$WORK/stderr") -ge 10 ]] && break
+  sleep 0.1
+done
 kill -INT "$pid"
 timeout 60 tail --pid="$pid" -f /dev/null || { fail "verify did not end within 60 s of Ctrl-C"; kill -KILL "$pid"; }
 wait "$pid"
@@ -54,43 +59,35 @@ expect_json "verify Ctrl-C: JSON exit" 'j["exit"]' 130
 mkdir -p "$WORK/bin"
 printf '#!/bin/sh\nsleep 3\nexec %s "$@"\n' "$(command -v gnuplot)" > "$WORK/bin/gnuplot"  # the real one, not itself
 chmod +x "$WORK/bin/gnuplot"
-PATH="$WORK/bin:/usr/bin:/bin" setsid "$EJTUNE" region "$SRC/arms/seed-3r.yaml" --x kp_scale:0.5:1.5 \
-  --y kd_scale:0.5:1.5 --kp 600,500,400 --kd 200 --beta 0.47 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --alpha 339.44 \
-  --no-simulation --resolution 5 --coarse 3 --quiet --json --out "$WORK/region" > "$WORK/stdout" 2> "$WORK/stderr" &
-pid=$!
-for _ in $(seq 1 600); do  # until the slow gnuplot runs (at most 60 s)
-  pgrep -f "$WORK/bin/gnuplot" > /dev/null && break
-  sleep 0.1
-done
-pgrep -f "$WORK/bin/gnuplot" > /dev/null || fail "region never started gnuplot"
-kill -INT -- "-$pid"
-timeout 60 tail --pid="$pid" -f /dev/null || { fail "region did not end within 60 s of Ctrl-C"; kill -KILL -- "-$pid"; }
-wait "$pid"
-rc=$?
-[[ $rc -eq 130 ]] || fail "Ctrl-C while region renders figures: exit $rc (want 130)"
-grep -qF "region: interrupted (Ctrl-C) while rendering the figures" "$WORK/stderr" ||
-  fail "region: no message: $(tail -3 "$WORK/stderr")"
-expect_json "region Ctrl-C: one JSON object, exit" 'j["exit"]' 130
+# interrupt_during_figures NAME ARGS...: runs `ejtune NAME ARGS` with the slow gnuplot, Ctrl-C
+# once gnuplot runs; it must end within 60 s with 130, its message and one JSON error object.
+interrupt_during_figures() {
+  local name="$1"
+  PATH="$WORK/bin:/usr/bin:/bin" setsid "$EJTUNE" "$@" > "$WORK/stdout" 2> "$WORK/stderr" &
+  local pid=$!
+  for _ in $(seq 1 600); do  # until the slow gnuplot runs (at most 60 s)
+    pgrep -f "$WORK/bin/gnuplot" > /dev/null && break
+    sleep 0.1
+  done
+  pgrep -f "$WORK/bin/gnuplot" > /dev/null || fail "$name never started gnuplot"
+  kill -INT -- "-$pid"
+  timeout 60 tail --pid="$pid" -f /dev/null || { fail "$name did not end within 60 s of Ctrl-C"; kill -KILL -- "-$pid"; }
+  wait "$pid"
+  local rc=$?
+  [[ $rc -eq 130 ]] || fail "Ctrl-C while $name renders figures: exit $rc (want 130)"
+  grep -qF "$name: interrupted (Ctrl-C) while rendering the figures" "$WORK/stderr" ||
+    fail "$name: no message: $(tail -3 "$WORK/stderr")"
+  expect_json "$name Ctrl-C: one JSON object, exit" 'j["exit"]' 130
+}
+interrupt_during_figures region "$SRC/arms/seed-3r.yaml" --x kp_scale:0.5:1.5 --y kd_scale:0.5:1.5 \
+  --kp 600,500,400 --kd 200 --beta 0.47 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --alpha 339.44 --no-simulation \
+  --resolution 5 --coarse 3 --quiet --json --out "$WORK/region"
 [[ -s "$WORK/region/points.jsonl" ]] || fail "region: the journal of finished points is not kept"
 
 # The same for simulate: its figures come after the run, Ctrl-C there ends it with 130, a message
 # and the JSON error, and the files already written are whole.
-PATH="$WORK/bin:/usr/bin:/bin" setsid "$EJTUNE" simulate "$SRC/arms/seed-3r.yaml" --kp 600,500,400 --kd 200 \
-  --beta 0.47 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --duration 3 --json --out "$WORK/simulate" > "$WORK/stdout" 2> "$WORK/stderr" &
-pid=$!
-for _ in $(seq 1 600); do
-  pgrep -f "$WORK/bin/gnuplot" > /dev/null && break
-  sleep 0.1
-done
-pgrep -f "$WORK/bin/gnuplot" > /dev/null || fail "simulate never started gnuplot"
-kill -INT -- "-$pid"
-timeout 60 tail --pid="$pid" -f /dev/null || { fail "simulate did not end within 60 s of Ctrl-C"; kill -KILL -- "-$pid"; }
-wait "$pid"
-rc=$?
-[[ $rc -eq 130 ]] || fail "Ctrl-C while simulate renders figures: exit $rc (want 130)"
-grep -qF "simulate: interrupted (Ctrl-C) while rendering the figures" "$WORK/stderr" ||
-  fail "simulate: no message: $(tail -3 "$WORK/stderr")"
-expect_json "simulate Ctrl-C: one JSON object, exit" 'j["exit"]' 130
+interrupt_during_figures simulate "$SRC/arms/seed-3r.yaml" --kp 600,500,400 --kd 200 --beta 0.47 \
+  --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --duration 3 --json --out "$WORK/simulate"
 json_field "$WORK/simulate/summary.json" 'type(j).__name__' | grep -qx dict || fail "simulate: summary.json is not whole"
 
 finish
