@@ -1,10 +1,14 @@
 #include "reports/figure.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -18,32 +22,60 @@
 namespace ejtune {
 namespace {
 
-// Runs `gnuplot script` with `directory` as the working directory, stderr into log.
-// Returns gnuplot's exit status, or −1 when it could not be started.
+// One gnuplot run's budget [s]: a figure takes well under a second; a gnuplot that hangs (a
+// broken terminal, a stuck font lookup) must not hang ejtune with it.
+constexpr double kGnuplotSeconds = 120.0;
+constexpr int kGnuplotTimedOut = -2;
+
+// Runs `gnuplot script` with `directory` as the working directory, stdout and stderr into `log`
+// (relative to it), stdin from /dev/null. posix_spawn, not fork: ejtune has threads, and a
+// forked child of a threaded process may only make async-signal-safe calls (under ASan even its
+// signal() is an interceptor that can deadlock; one such hang was seen). The child starts with
+// Ctrl-C's default action, so a Ctrl-C to the process group ends gnuplot as it ends ejtune's wait;
+// one to ejtune alone is passed on. Returns gnuplot's exit status, 127 when it is not installed,
+// −1 when it could not be started, kGnuplotTimedOut past the budget (it is then killed).
 int runGnuplot(const std::string& directory, const std::string& script, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {  // child: only async-signal-safe calls until exec
-    // Ctrl-C to the process group can land between fork and exec, in the child's copy of the
-    // handler: the child must then not start gnuplot (the parent stops rendering). After the
-    // reset a later Ctrl-C ends gnuplot by default, as it ends the parent's wait.
-    std::signal(SIGINT, SIG_DFL);
-    if (interruptRequested()) _exit(130);
-    if (chdir(directory.c_str()) != 0) _exit(126);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-      close(fd);
-    }
-    const int null_in = open("/dev/null", O_RDONLY);
-    if (null_in >= 0) dup2(null_in, 0);
-    execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  posix_spawn_file_actions_t actions;
+  posix_spawnattr_t attributes;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawnattr_init(&attributes);
+  posix_spawn_file_actions_addchdir_np(&actions, directory.c_str());
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  sigset_t defaults, none;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  sigemptyset(&none);
+  posix_spawnattr_setsigdefault(&attributes, &defaults);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  std::string program = "gnuplot", argument = script;
+  char* argv[] = {program.data(), argument.data(), nullptr};
+  pid_t pid = 0;
+  const int started = posix_spawnp(&pid, "gnuplot", &actions, &attributes, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  if (started == ENOENT) return 127;
+  if (started != 0) return -1;
+
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(kGnuplotSeconds);
+  bool passed_on = false;
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return -1;
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) break;
+    if (done < 0 && errno != EINTR) return -1;
+    if (interruptRequested() && !passed_on) kill(pid, SIGINT), passed_on = true;
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      return kGnuplotTimedOut;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -142,6 +174,9 @@ void renderFigures(std::vector<RenderedFigure>& figures, int jobs) {
       if (f.rendered) {
         std::error_code ec;
         std::filesystem::remove(dir / log, ec);  // nothing to say
+      } else if (status == kGnuplotTimedOut) {
+        f.error = "gnuplot did not finish within " + std::to_string(static_cast<int>(kGnuplotSeconds)) +
+                  " s and was stopped; data and script are in " + f.directory;
       } else if (status == 127) {
         f.error = "gnuplot is not installed (Debian package gnuplot-nox); data and script are in " + f.directory;
       } else {
