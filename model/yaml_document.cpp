@@ -4,6 +4,7 @@
 
 #include <set>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "model/input_error.hpp"
@@ -29,12 +30,12 @@ struct DocumentStarts final : YAML::EventHandler {
 int lineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
 // Every mapping, at any depth, without recursion (the depth is the user's): a repeated plain key
-// is an error at its second occurrence.
+// is an error at its second occurrence, named by its path ("joints.stiffness", "[0].qd").
 void rejectRepeatedKeys(const YAML::Node& root, const std::string& path) {
-  std::vector<YAML::Node> pending{root};
+  std::vector<std::pair<YAML::Node, std::string>> pending{{root, ""}};
   long visited = 0;
   while (!pending.empty()) {
-    const YAML::Node node = pending.back();
+    const auto [node, where] = pending.back();
     pending.pop_back();
     if (++visited > kMaxYamlNodes)
       throw InputError(path, lineOf(node), "",
@@ -43,14 +44,16 @@ void rejectRepeatedKeys(const YAML::Node& root, const std::string& path) {
     if (node.IsMap()) {
       std::set<std::string> seen;
       for (const auto& entry : node) {
-        if (entry.first.IsScalar() && !seen.insert(entry.first.Scalar()).second)
-          throw InputError(path, lineOf(entry.first), entry.first.Scalar(),
-                           "duplicate key (the mapping already has one)");
-        pending.push_back(entry.first);
-        pending.push_back(entry.second);
+        if (!entry.first.IsScalar()) continue;  // the readers refuse such keys with their own message
+        const std::string key = entry.first.Scalar();
+        const std::string field = where.empty() ? key : where + "." + key;
+        if (!seen.insert(key).second)
+          throw InputError(path, lineOf(entry.first), field, "duplicate key (the mapping already has one)");
+        pending.emplace_back(entry.second, field);
       }
     } else if (node.IsSequence()) {
-      for (const auto& item : node) pending.push_back(item);
+      std::size_t k = 0;
+      for (const auto& item : node) pending.emplace_back(item, where + "[" + std::to_string(k++) + "]");
     }
   }
 }

@@ -47,10 +47,10 @@ TEST(YamlDocument, ARepeatedKeyAtAnyDepthIsRefusedAtItsSecondLine) {
   // Inside a list of mappings, on line 4; a flow mapping on line 2.
   r = refusal("list:\n  - {x: 1}\n  - x: 1\n    x: 2\n");
   EXPECT_EQ(r.line, 4);
-  EXPECT_EQ(r.field, "x");
+  EXPECT_EQ(r.field, "list[1].x");
   r = refusal("top:\n  inner: {k: 1, j: 2, k: 3}\n");
   EXPECT_EQ(r.line, 2);
-  EXPECT_EQ(r.field, "k");
+  EXPECT_EQ(r.field, "top.inner.k");
   // The same key in two different mappings is not a repetition.
   EXPECT_NO_THROW(loadYamlDocument("a: {k: 1}\nb: {k: 2}\n", "in.yaml", "test file"));
 }

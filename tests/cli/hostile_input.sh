@@ -71,13 +71,13 @@ expect_bad "gains stiffness of 2 for 3 joints" "gains-stiffness.yaml:5: field 's
 printf 'kp: 600\nkd: 200\nbeta: 0.47\narm: [seed]\n' > "$WORK/gains-arm.yaml"
 expect_bad "gains arm is a list" "gains-arm.yaml:4: field 'arm'" -- simulate "$SEED" --gains "$WORK/gains-arm.yaml" "${RUN[@]}"
 printf -- '- {q0: [0, 0, 0], qd: [0.1, 0, 0], qd: [0.2, 0, 0]}\n' > "$WORK/scenario-twice.yaml"
-expect_bad "scenario qd given twice" "scenario-twice.yaml:1: field 'qd'" "duplicate key" -- \
+expect_bad "scenario qd given twice" "scenario-twice.yaml:1: field '[0].qd'" "duplicate key" -- \
   verify "$SEED" "${GAINS[@]}" --scenarios "$WORK/scenario-twice.yaml"
 { cat "$SEED"; printf -- '---\nname: other\n'; } > "$WORK/arm-two-docs.yaml"
 expect_bad "arm file with a second document" "arm-two-docs.yaml:" "second YAML document" -- alpha "$WORK/arm-two-docs.yaml"
 printf 'name: a\njoints:\n  stiffness: [100]\n  rotor_inertia: [1]\nlinks:\n  - {length: 1, mass: 1, mass: 2}\n' \
   > "$WORK/arm-mass-twice.yaml"
-expect_bad "arm link mass given twice" "arm-mass-twice.yaml:6: field 'mass'" "duplicate key" -- alpha "$WORK/arm-mass-twice.yaml"
+expect_bad "arm link mass given twice" "arm-mass-twice.yaml:6: field 'links[0].mass'" "duplicate key" -- alpha "$WORK/arm-mass-twice.yaml"
 
 # --- URDF: a device, deep nesting (a recursive XML reader's stack), 200 000 links.
 urdf_arm() {  # urdf_arm NAME URDF: an arm file for URDF, in WORK
