@@ -59,6 +59,19 @@ if(EJTUNE_SANITIZE)
   set(EJTUNE_STATIC_CXX_RUNTIME OFF CACHE BOOL "the sanitizers' runtimes need the shared libstdc++" FORCE)
 endif()
 
+# libFuzzer (issue 15): with clang, every object gets libFuzzer's coverage hooks plus ASan and
+# UBSan, and tests/libfuzzer/ adds the fuzz targets (scripts/fuzz.sh builds only those).
+option(EJTUNE_FUZZ "Build the libFuzzer targets in tests/libfuzzer (needs clang)" OFF)
+if(EJTUNE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "EJTUNE_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  set(EJTUNE_STATIC_CXX_RUNTIME OFF CACHE BOOL "the sanitizers' runtimes need the shared libstdc++" FORCE)
+endif()
+
 include(GNUInstallDirs)
 
 # One static library per layer; each links only the layers before it (STYLE.md). The sources
@@ -202,6 +215,9 @@ include(cmake/install.cmake)
 if(EJTUNE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(EJTUNE_FUZZ)
+  add_subdirectory(tests/libfuzzer)
 endif()
 if(EJTUNE_BUILD_BENCH)
   add_subdirectory(bench)
