@@ -47,7 +47,10 @@ else()
   set(EJTUNE_YAML yaml-cpp)
 endif()
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)  # GCC 12 -Wrestrict: false positives in std::string
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)  # GCC 12 -Wrestrict: false positives in std::string
+endif()
 
 # AddressSanitizer + UndefinedBehaviorSanitizer over everything (ejtune, plug-ins, tests): for
 # scripts/sanitize.sh, which builds in build-sanitize/ and runs the suite with the suppressions

@@ -14,13 +14,15 @@ seconds="${FUZZ_SECONDS:-60}"
 log="$build/fuzz-build.log"
 mkdir -p "$build"
 targets=("$@")
-[[ ${#targets[@]} -gt 0 ]] || targets=(arm_file_fuzzer expression_fuzzer)
+[[ ${#targets[@]} -gt 0 ]] || targets=(arm_file_fuzzer urdf_fuzzer expression_fuzzer)
 
 CXX="${CXX:-clang++}" cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEJTUNE_FUZZ=ON \
   -DEJTUNE_BUILD_TESTS=OFF -DEJTUNE_BUILD_BENCH=OFF -DEJTUNE_PYTHON=OFF -DEJTUNE_MPI=OFF > "$log" 2>&1 ||
   { cat "$log"; exit 1; }
-cmake --build "$build" -j"${JOBS:-2}" --target "${targets[@]}" >> "$log" 2>&1 || { tail -n 40 "$log"; exit 1; }
+# The URDF target loads the urdfdom plug-in, built here with the same sanitizers.
+cmake --build "$build" -j"${JOBS:-2}" --target "${targets[@]}" ejtune_urdfdom >> "$log" 2>&1 || { tail -n 40 "$log"; exit 1; }
 
+export EJTUNE_PLUGIN_DIR="$build"
 export UBSAN_OPTIONS="suppressions=$root/tests/sanitize/ubsan.supp:print_stacktrace=1:halt_on_error=1"
 status=0
 for t in "${targets[@]}"; do
@@ -30,6 +32,12 @@ for t in "${targets[@]}"; do
     arm_file_fuzzer)
       seeds=("$root/tests/fuzz/arms")
       dict="$root/tests/fuzz/arm_file.dict" ;;
+    urdf_fuzzer)
+      # A directory of seeds (a file given to libFuzzer is run once, not fuzzed): the two URDFs.
+      seeds=("$build/seeds-urdf")
+      mkdir -p "${seeds[0]}"
+      cp "$root/tests/fuzz/urdf/seed-3r.urdf" "$root/arms/lbr_iiwa7.urdf" "${seeds[0]}/"
+      dict="$root/tests/fuzz/urdf.dict" ;;
     expression_fuzzer)
       # One seed file per line of expressions.txt.
       seeds=("$build/seeds-expressions")
@@ -43,7 +51,7 @@ for t in "${targets[@]}"; do
   esac
   echo "fuzz: $t for $seconds s (corpus $corpus)" >&2
   # -timeout: one input taking over 10 s is a hang; -rss_limit_mb: memory past 2 GB is a finding.
-  (cd "$build" && "./$t" "$corpus" "${seeds[@]}" -dict="$dict" -max_total_time="$seconds" -timeout=10 \
+  (cd "$build" && "./tests/libfuzzer/$t" "$corpus" "${seeds[@]}" -dict="$dict" -max_total_time="$seconds" -timeout=10 \
      -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1) || status=1
 done
 exit $status
