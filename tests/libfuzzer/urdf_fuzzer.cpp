@@ -6,15 +6,12 @@
 #include <unistd.h>
 
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "model/arm_file.hpp"
-#include "model/input_error.hpp"
+#include "tests/libfuzzer/arm_or_input_error.hpp"
 
 namespace {
 
@@ -41,21 +38,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   }
   const std::string arm_file = (dir / "arm.yaml").string();
-  try {
-    const ejtune::Arm arm = ejtune::loadArmFile(arm_file);
-    if (arm.dof() < 1) {
-      std::fprintf(stderr, "an accepted arm with %d joints\n", arm.dof());
-      std::abort();
-    }
-  } catch (const ejtune::InputError& e) {
-    if (std::string(e.what()).find("arm.yaml") == std::string::npos &&
-        std::string(e.what()).find("seed-3r.urdf") == std::string::npos) {
-      std::fprintf(stderr, "an InputError that names neither file: %s\n", e.what());
-      std::abort();
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "not an InputError: %s\n", e.what());
-    std::abort();
-  }
+  ejtune::fuzz::requireArmOrInputError([&] { return ejtune::loadArmFile(arm_file); }, "arm.yaml", "seed-3r.urdf");
   return 0;
 }
