@@ -13,6 +13,7 @@
 #include "tuner/run_request.hpp"
 #include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
+#include "tuner/time_budget.hpp"
 #include "tuner/tuner.hpp"
 
 namespace ejtune::cli {
@@ -101,12 +102,7 @@ int run(const TuneFlags& f) {
                                                     " scenarios (each is simulated for every candidate); verify takes more");
   if (f.evaluations < 1) throw InputError("--evaluations", 0, "--evaluations", "must be at least 1");
   options.stage2_evaluations = f.evaluations;
-  // --time-budget is the search's CPU guard: stage 2's, and stage 1's Ipopt guard in the same
-  // proportion (3 s to 56 s by default), so that a slower machine or build given a larger budget
-  // stops on the evaluation and iteration limits, and finds the same gains.
-  const double default_budget = options.stage2_cpu_seconds;
-  options.stage2_cpu_seconds = positiveScalarFlag(f.time_budget, "--time-budget", options.stage2_cpu_seconds);
-  options.stage1_seconds *= options.stage2_cpu_seconds / default_budget;
+  setTimeBudget(options, positiveScalarFlag(f.time_budget, "--time-budget", options.stage2_cpu_seconds));
   options.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.max_horizon);
   options.threads = clampThreads(f.threads, "--threads");
   options.global = !f.no_global;

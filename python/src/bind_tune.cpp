@@ -4,6 +4,7 @@
 
 #include "tuner/plant_verification.hpp"
 #include "tuner/thread_pool.hpp"
+#include "tuner/time_budget.hpp"
 #include "tuner/tuner.hpp"
 #include "tuner/verification.hpp"
 #include "support.hpp"
@@ -198,7 +199,7 @@ void bindVerifyAndTune(py::module_& m) {
                                           {"min_dwell_range", &o.bounds.min_dwell}})
           if (const auto v = kw.vector(name, 2)) *range = Range{(*v)[0], (*v)[1]};
         o.stage2_evaluations = kw.count("evaluations", 1).value_or(o.stage2_evaluations);
-        o.stage2_cpu_seconds = kw.number("time_budget", o.stage2_cpu_seconds);
+        setTimeBudget(o, kw.number("time_budget", o.stage2_cpu_seconds));
         o.max_horizon = kw.number("max_horizon", o.max_horizon);
         o.threads = threadsFrom(kw);
         o.global = !kw.flag("no_global", false);
