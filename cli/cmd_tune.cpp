@@ -222,7 +222,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--threshold-range", flags->threshold_range, "velocity threshold range [rad/s] (default 1e-3:1)");
   sub->add_option("--min-dwell-range", flags->min_dwell_range, "minimum dwell range [s] (default 0.1:3)");
   sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 900)");
-  sub->add_option("--time-budget", flags->time_budget, "the search's CPU-time guard, all threads: stage 2's (default 56, ≈ 28 s on 2 cores), and stage 1's in proportion (3 s to 56)");
+  sub->add_option("--time-budget", flags->time_budget, "the search's CPU-time guard, all threads: stage 2's (default 56, ≈ 28 s on 2 cores); stage 1's and stage 2's wall-time guard follow in proportion (3 s and 180 s to 56)");
   sub->add_option("--duration,--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
   sub->add_option("--tuning-plants", flags->tuning_plants,

@@ -1,5 +1,6 @@
-// tune --time-budget (tuner/time_budget.hpp): stage 2's guard is the budget, stage 1's follows in
-// the defaults' proportion, 3 s of Ipopt to 56 s of stage 2 (SPEC's defaults, README).
+// tune --time-budget (tuner/time_budget.hpp): stage 2's CPU guard is the budget; stage 1's and stage
+// 2's wall-time guard follow in the defaults' proportions, 3 s of Ipopt and 180 s of wall time to
+// 56 s of stage 2 CPU (README).
 #include "tuner/time_budget.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@ TEST(TimeBudget, TheDefaultBudgetLeavesTheDefaults) {
   ejtune::setTimeBudget(o, 56.0);
   EXPECT_DOUBLE_EQ(o.stage2_cpu_seconds, 56.0);
   EXPECT_DOUBLE_EQ(o.stage1_seconds, 3.0);
+  EXPECT_DOUBLE_EQ(o.stage2_wall_seconds, 180.0);
 }
 
 TEST(TimeBudget, StageOneScalesInProportion) {
@@ -18,6 +20,7 @@ TEST(TimeBudget, StageOneScalesInProportion) {
   ejtune::setTimeBudget(o, 560.0);  // ten times: a sanitizer build's budget
   EXPECT_DOUBLE_EQ(o.stage2_cpu_seconds, 560.0);
   EXPECT_DOUBLE_EQ(o.stage1_seconds, 30.0);
+  EXPECT_DOUBLE_EQ(o.stage2_wall_seconds, 1800.0);
   ejtune::setTimeBudget(o, 14.0);  // a quarter
   EXPECT_DOUBLE_EQ(o.stage1_seconds, 0.75);
   EXPECT_FALSE(o.problem().has_value());

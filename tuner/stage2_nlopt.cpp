@@ -105,6 +105,9 @@ class Encoding {
 };
 
 // One driver: its NLopt runs, its incumbent, its budget.
+// A driver stopped by a time guard says "time budget (CPU-time guard)" or "(wall-time guard)".
+constexpr const char* kTimeBudget = "time budget";
+
 struct Driver {
   const TuningCases& cases;
   const Stage2Options& options;
@@ -119,6 +122,7 @@ struct Driver {
   std::vector<double> best_z;
   Stage2Score best_score;
   long budget = 0;  // evaluations left
+  const char* guard = "";  // the time guard that stopped it, if one did
 
   double horizon(const Candidate& c) const {
     const double window = settleWindow(c.trigger, true);
@@ -130,8 +134,10 @@ struct Driver {
   }
 
   double evaluate(const double* z) {
-    if (budget <= 0 || Clock::now() > deadline || processCpuSeconds() > cpu_deadline || cancelled())
-      throw nlopt::forced_stop();
+    if (budget <= 0 || cancelled()) throw nlopt::forced_stop();
+    // Which guard ended the search is part of the result (tune.json: stages.nlopt.drivers[].stop).
+    if (processCpuSeconds() > cpu_deadline) guard = "CPU-time guard", throw nlopt::forced_stop();
+    if (Clock::now() > deadline) guard = "wall-time guard", throw nlopt::forced_stop();
     --budget;
     ++report.evaluations;
     const Candidate c = encoding.decode(z, defaults);
@@ -184,7 +190,7 @@ struct Driver {
                       : r == nlopt::FTOL_REACHED  ? "value tolerance"
                                                   : "nlopt result " + std::to_string(static_cast<int>(r));
       } catch (const nlopt::forced_stop&) {
-        report.stop = cancelled() ? "interrupted" : budget <= 0 ? "evaluation budget" : "time budget";
+        report.stop = cancelled() ? "interrupted" : budget <= 0 ? "evaluation budget" : std::string(kTimeBudget) + " (" + guard + ")";
         return;
       } catch (const std::exception& e) {
         report.stop = std::string("nlopt: ") + e.what();
@@ -484,7 +490,7 @@ Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidat
     for (std::size_t k : starts) {
       if (d.report.evaluations >= end) break;
       d.run(nlopt::LN_SBPLX, encoding.encode(grid[k]), std::min(per_start, end - d.report.evaluations));
-      if (d.report.stop == "time budget" || d.report.stop == "interrupted") return;
+      if (d.report.stop.rfind(kTimeBudget, 0) == 0 || d.report.stop == "interrupted") return;
     }
     if (d.report.evaluations < end) {
       d.run(nlopt::LN_SBPLX, d.best_z, end - d.report.evaluations);

@@ -1,7 +1,8 @@
-// The search's CPU-time guard, as `tune --time-budget` and Python's `time_budget=` set it: stage 2's
-// guard, and stage 1's Ipopt guard in the same proportion as the defaults (3 s to 56 s), so that a
-// slower machine or build given a larger budget stops on the evaluation and iteration limits, and
-// finds the same gains as a fast one with the default.
+// The search's time guards, as `tune --time-budget` and Python's `time_budget=` set them: stage 2's
+// CPU-time guard is the budget; stage 1's Ipopt guard and stage 2's wall-time guard follow in the
+// defaults' proportions (3 s and 180 s to 56 s), so that a slower machine or build given a larger
+// budget stops on the evaluation and iteration limits, and finds the same gains as a fast one with
+// the default (under ASan, with other jobs on the cores, stage 2 passed 180 s of wall time).
 #pragma once
 
 #include "tuner/tuner.hpp"
@@ -12,6 +13,7 @@ inline void setTimeBudget(TuneOptions& options, double cpu_seconds) {
   const TuneOptions defaults;
   options.stage2_cpu_seconds = cpu_seconds;
   options.stage1_seconds = defaults.stage1_seconds * cpu_seconds / defaults.stage2_cpu_seconds;
+  options.stage2_wall_seconds = defaults.stage2_wall_seconds * cpu_seconds / defaults.stage2_cpu_seconds;
 }
 
 }  // namespace ejtune

@@ -27,6 +27,7 @@ std::optional<OptionProblem> TuneOptions::problem() const {
     return OptionProblem{"alpha", "alpha", "must be positive and finite"};
   if (stage2_evaluations < 1) return OptionProblem{"stage2_evaluations", "evaluations", "must be at least 1"};
   if (!(stage2_cpu_seconds > 0)) return OptionProblem{"stage2_cpu_seconds", "time-budget", "must be positive"};
+  if (!(stage2_wall_seconds > 0)) return OptionProblem{"stage2_wall_seconds", "time-budget", "must be positive"};
   if (!(max_horizon > 0)) return OptionProblem{"max_horizon", "max-horizon", "must be positive"};
   if (auto p = alpha_options.problem()) return p;
   return std::nullopt;

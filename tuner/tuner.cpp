@@ -239,6 +239,7 @@ Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const Sear
   s2.scan_periods = options.scan_periods;
   s2.scan_ramps = options.scan_ramps;
   s2.max_cpu_seconds = options.stage2_cpu_seconds;
+  s2.max_seconds = options.stage2_wall_seconds;
   s2.global = options.global;
   s2.predicted_time = result.stage1->found ? result.stage1->predicted_time : kUnpredictedTime;
   // A candidate that needs far more steps than a sensible one is stiff or running away. Sensible

@@ -62,6 +62,7 @@ struct TuneOptions {
   int scan_periods = 12;                  ///< stage 2's scan: periods ...
   int scan_ramps = 7;                     ///< ... and ramps
   double stage2_cpu_seconds = 56.0;       ///< stage 2's guard in process CPU time (≈ 28 s on 2 cores)
+  double stage2_wall_seconds = 180.0;     ///< stage 2's wall-time guard, a last resort on a starved machine
   double stage2_band = 0.9;               ///< stage 2 asks for the band stage2_band · tolerance: a margin
                                           ///< that keeps the verified time off the edge of a jump
   double stage2_max_horizon = 60.0;       ///< longest simulated horizon inside stage 2 [s]
