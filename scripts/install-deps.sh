@@ -15,6 +15,7 @@ packages=(
   libopenmpi-dev openmpi-bin   # MPI: `mpirun -n N ejtune region|verify` (tests/cli/mpi_*.sh)
   python3 python3-numpy python3-scipy python3-yaml hyperfine
   pybind11-dev python3-pybind11 python3-pytest   # the Python module (python/) and its pytest suite
+  clang libclang-rt-14-dev   # libFuzzer for scripts/fuzz.sh (not needed by the build or CI)
 )
 
 SUDO=""
