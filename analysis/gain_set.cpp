@@ -36,6 +36,15 @@ Eigen::VectorXd readVector(const YAML::Node& node, const std::string& path,
   return v;
 }
 
+// readVector, each entry positive and finite.
+Eigen::VectorXd readPositiveVector(const YAML::Node& node, const std::string& path, const std::string& field, int n) {
+  const Eigen::VectorXd v = readVector(node, path, field, n);
+  for (int i = 0; i < n; ++i)
+    if (!(v[i] > 0.0) || !std::isfinite(v[i]))
+      throw InputError(path, node.Mark().line + 1, field + "[" + std::to_string(i) + "]", "must be positive and finite");
+  return v;
+}
+
 }  // namespace
 
 GainSet readGainSet(const std::string& path, int n) {
@@ -89,26 +98,15 @@ GainSet readGainSet(const std::string& path, int n) {
   if (root["min_dwell"] && !root["min_dwell"].IsNull())
     check("min_dwell", set.trigger.min_dwell >= 0, "must be non-negative");
   if (root["ramp"] && !root["ramp"].IsNull()) check("ramp", set.ramp >= 0, "must be non-negative");
-  if (root["ramp_speed"] && !root["ramp_speed"].IsNull()) {
-    set.ramp_speed = readVector(root["ramp_speed"], path, "ramp_speed", n);
-    for (int i = 0; i < n; ++i)
-      if (!(set.ramp_speed[i] > 0.0) || !std::isfinite(set.ramp_speed[i]))
-        throw InputError(path, root["ramp_speed"].Mark().line + 1, "ramp_speed[" + std::to_string(i) + "]",
-                         "must be positive and finite");
-  }
+  if (root["ramp_speed"] && !root["ramp_speed"].IsNull())
+    set.ramp_speed = readPositiveVector(root["ramp_speed"], path, "ramp_speed", n);
   // What a tune.json says beside its gains, allowed so that one can be pasted in: not used,
   // but checked, so that a typo there is not taken for information.
   if (root["arm"] && !root["arm"].IsScalar())
     throw InputError(path, root["arm"].Mark().line + 1, "arm", "must be the arm's name (a string)");
   if (root["mode"] && !(root["mode"].IsScalar() && (root["mode"].Scalar() == "strict" || root["mode"].Scalar() == "relaxed")))
     throw InputError(path, root["mode"].Mark().line + 1, "mode", "must be strict or relaxed");
-  if (root["stiffness"]) {
-    const Eigen::VectorXd stiffness = readVector(root["stiffness"], path, "stiffness", n);
-    for (int i = 0; i < n; ++i)
-      if (!(stiffness[i] > 0.0) || !std::isfinite(stiffness[i]))
-        throw InputError(path, root["stiffness"].Mark().line + 1, "stiffness[" + std::to_string(i) + "]",
-                         "must be positive and finite");
-  }
+  if (root["stiffness"]) (void)readPositiveVector(root["stiffness"], path, "stiffness", n);
   return set;
 }
 

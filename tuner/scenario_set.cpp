@@ -9,8 +9,8 @@
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
-#include "model/yaml_document.hpp"
 #include "model/output_file.hpp"
+#include "model/yaml_document.hpp"
 
 namespace ejtune {
 

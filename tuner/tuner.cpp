@@ -537,10 +537,8 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   const CaseRunner runner = options.executor ? CaseRunner(pool, *options.executor, list.all()) : CaseRunner(pool);
   say(std::to_string(scenarios.size()) + " tuning scenarios" +
       (robust ? " on " + std::to_string(cases.plants.size()) + " plants" : std::string()) + ", " +
-      std::to_string(held_out.size()) + " held out, " + std::to_string(pool.size()) + " threads" +
-      (options.executor && options.executor->ranks() > 1 ? " on each of " + std::to_string(options.executor->ranks()) + " ranks"
-                                                         : std::string()) +
-      ", mode " + toString(options.mode));
+      std::to_string(held_out.size()) + " held out, " + std::to_string(pool.size()) + " threads, mode " +
+      toString(options.mode));
 
   Surrogate surrogate(plant, scenarios, options.tolerance, options.surrogate,
                       [&arm](const IterativeGains& gains, const Eigen::VectorXd& q_desired) {
