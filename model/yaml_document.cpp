@@ -61,20 +61,15 @@ void rejectRepeatedKeys(const YAML::Node& root, const std::string& path) {
 }  // namespace
 
 YAML::Node loadYamlDocument(const std::string& text, const std::string& path, const std::string& kind) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line + 1, "",
-                     "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
-  }
   // YAML::Load reads the first document only; the parser's events show what follows. Not
   // YAML::LoadAll: where the parser cannot go on (a stray ',' at the top) it starts empty documents
   // at the same place for ever (yaml-cpp 0.7, found by libFuzzer). At most three are asked for.
-  std::istringstream in(text);
-  YAML::Parser parser(in);
+  YAML::Node root;
   DocumentStarts starts;
   try {
+    root = YAML::Load(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
     while (starts.marks.size() < 3 && parser.HandleNextDocument(starts)) {
     }
   } catch (const YAML::Exception& e) {
