@@ -28,7 +28,9 @@ struct TuneFlags {
   std::string tol, alpha;
   LimitFlags limits;
   std::string kp_range, kd_range, period_range, ramp_range, threshold_range, min_dwell_range;
-  int holdout = 4;
+  int holdout = kDefaultHeldOutPairs;
+  int rounds = 2, probe_pairs = 24;
+  std::string dwell = "any";
   long evaluations = 900;
   std::string time_budget, max_horizon;
   unsigned threads = 0;
@@ -47,6 +49,8 @@ constexpr std::size_t kMaxRobustVerificationRuns = 2000;  ///< plants × all sce
 /// Tuning simulates every tuning scenario for each of hundreds of candidates, and verifies every
 /// held-out one over a long horizon: more than this many is a budget error, not a day-long run.
 constexpr int kMaxTuneScenarios = 100;
+/// Adversarial workspace rounds (each probes --probe-pairs pairs and polishes stage 2).
+constexpr int kMaxRounds = 20;
 
 // An interrupted run: the message says where it stopped and what was kept; under --json the
 // result with the error object of every interrupted subcommand ({"error": .., "exit": 130}).
@@ -94,9 +98,19 @@ int run(const TuneFlags& f) {
   if (!f.min_dwell_range.empty()) options.bounds.min_dwell = parseRange(f.min_dwell_range, "--min-dwell-range");
   resolveBounds(options.bounds, arm.drives.stiffness, arm.drives.rotor_inertia);  // checks them now
   if (f.holdout < 0) throw InputError("--holdout", 0, "--holdout", "must be non-negative");
-  if (f.holdout > kMaxTuneScenarios)
-    throw InputError("--holdout", 0, "--holdout", "at most " + std::to_string(kMaxTuneScenarios) +
-                                                      " held-out scenarios (each is a full verification run)");
+  if (f.holdout > kMaxScenarios)
+    throw InputError("--holdout", 0, "--holdout", "at most " + std::to_string(kMaxScenarios) +
+                                                      " held-out pairs (each is a full verification run)");
+  if (f.rounds < 0 || f.rounds > kMaxRounds)
+    throw InputError("--rounds", 0, "--rounds", "must be between 0 and " + std::to_string(kMaxRounds));
+  if (f.probe_pairs < 1 || f.probe_pairs > kMaxTuneScenarios)
+    throw InputError("--probe-pairs", 0, "--probe-pairs", "must be between 1 and " + std::to_string(kMaxTuneScenarios));
+  if (f.dwell != "settle" && f.dwell != "any")
+    throw InputError("--dwell", 0, "--dwell", "must be settle or any, not '" + f.dwell + "'");
+  options.settle_dwell = f.dwell == "settle";
+  options.adversarial.rounds = f.rounds;
+  options.adversarial.probe_pairs = f.probe_pairs;
+  options.adversarial.seed = f.scenario.seed;
   if (f.scenario.random && *f.scenario.random > kMaxTuneScenarios)
     throw InputError("--random", 0, "--random", "tune takes at most " + std::to_string(kMaxTuneScenarios) +
                                                     " scenarios (each is simulated for every candidate); verify takes more");
@@ -123,7 +137,11 @@ int run(const TuneFlags& f) {
   options.robust.compare_nominal = !f.no_nominal;
 
   const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
-  const std::vector<Scenario> held_out = heldOutScenarios(arm, f.holdout, f.scenario.seed);
+  // The held-out workspace sample: seed + 1, over the --workspace box or the joint domain.
+  const WorkspaceBox box = resolveWorkspace(f.scenario, arm);
+  options.workspace = box;
+  options.held_out_seed = f.scenario.seed + 1;
+  std::vector<Scenario> held_out = workspaceSample(box, f.holdout, options.held_out_seed, "held-out:random");
   // Robust tuning simulates every tuning scenario on every tuning plant for each candidate, and
   // verifies every scenario on every verification plant: the products are the budget.
   if (!arm.uncertainty.empty()) {
@@ -185,7 +203,7 @@ int run(const TuneFlags& f) {
     try {
       writeGainSet(out + "/gains.yaml", result.gains);
       writeFileAtomically(out + "/tune.json", jsonText(json) + "\n");
-      writeScenarioFile(out + "/scenarios.yaml", scenarios);
+      writeScenarioFile(out + "/scenarios.yaml", result.tuning_scenarios.empty() ? scenarios : result.tuning_scenarios);
       if (!held_out.empty()) writeScenarioFile(out + "/held_out.yaml", held_out);
       if (plant_table) writeFileAtomically(out + "/plants.csv", result.robustness->plants->table());
     } catch (...) {
@@ -208,7 +226,14 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--mode", flags->mode, "strict: impose (a)-(d); relaxed: report them only (default strict)");
   addScenarioFlags(sub, flags->scenario, "seed of --random; held-out scenarios use seed + 1 (default 1)",
                    "a start (with --qd), always part of the tuning set", "a target (with --q0)");
-  sub->add_option("--holdout", flags->holdout, "random held-out scenarios for verification (default 4)");
+  sub->add_option("--holdout", flags->holdout,
+                  "held-out workspace pairs for verification, drawn with --seed + 1 (default 100)");
+  sub->add_option("--rounds", flags->rounds,
+                  "adversarial workspace rounds: probe fresh pairs, add the slowest, polish (default 2)");
+  sub->add_option("--dwell", flags->dwell,
+                  "strict: settle = every timer period at least ramp + the slowest inner-loop mode's settle time, so "
+                  "that the proof applies; any = the claim says it does not (default any)");
+  sub->add_option("--probe-pairs", flags->probe_pairs, "pairs each adversarial round probes (default 24)");
   addLimitFlags(sub, flags->limits, "largest commanded |u_j| on every tuning scenario");
   sub->add_option("--trigger", flags->trigger, "trigger to tune: timer|velocity|either (default timer)");
   sub->add_option("--tol", flags->tol, "convergence tolerance on ‖q − q_d‖∞ [rad] (default 1e-3)");

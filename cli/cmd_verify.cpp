@@ -11,6 +11,7 @@
 #include "tuner/thread_pool.hpp"
 #include "tuner/plant_verification.hpp"
 #include "tuner/verification.hpp"
+#include "tuner/workspace_summary.hpp"
 
 namespace ejtune::cli {
 namespace {
@@ -43,7 +44,12 @@ int run(const VerifyFlags& f) {
                      "needs an uncertain arm: an uncertainty: block in the arm file, or --payload, "
                      "--stiffness-tolerance, --mass-tolerance");
   const GainSet set = resolveGainSet(f.gains, n);
-  const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
+  // --workspace alone: the default workspace sample (SPEC §5).
+  ScenarioFlags scenario_flags = f.scenario;
+  if (!f.scenario.workspace.empty() && !scenario_flags.random && f.scenario.file.empty())
+    scenario_flags.random = kDefaultHeldOutPairs;
+  const std::vector<Scenario> scenarios = resolveScenarioFlags(scenario_flags, arm);
+  const bool sample = scenario_flags.random.has_value();
 
   VerificationOptions options;
   options.progress = f.progress.show(false);
@@ -67,6 +73,14 @@ int run(const VerifyFlags& f) {
   restoreInterrupt();
   if (!executor.root()) return kSuccess;
   nlohmann::json json = result.toJson();
+  std::optional<WorkspaceSummary> workspace;
+  if (sample) {  // the random pairs only (a --q0/--qd pair comes first and is not part of the sample)
+    std::vector<ScenarioOutcome> drawn;
+    for (const ScenarioOutcome& o : result.outcomes)
+      if (o.scenario.origin != "given") drawn.push_back(o);
+    workspace = summarizeWorkspace(drawn, f.scenario.seed, resolveWorkspace(f.scenario, arm).source);
+    json["workspace"] = workspace->toJson();
+  }
   if (plants) json["plants"] = plants->toJson();
   json[kRanksKey] = executor.ranks();
   if (!out.empty()) {
@@ -76,7 +90,8 @@ int run(const VerifyFlags& f) {
     std::cerr << "verify: wrote " << out << "/verification.json" << (plants ? ", plants.csv" : "")
               << " and scenarios.yaml\n";
   }
-  emit(f.output, json, result.fullReport() + (plants ? "\n" + plants->fullReport() : std::string()));
+  emit(f.output, json, result.fullReport() + (workspace ? "\n" + workspace->briefReport() : std::string()) +
+                           (plants ? "\n" + plants->fullReport() : std::string()));
   return kSuccess;
 }
 

@@ -286,7 +286,9 @@ CLI::Validator seedCheck() {
 void addScenarioFlags(CLI::App* sub, ScenarioFlags& flags, const std::string& seed_help, const std::string& q0_help,
                       const std::string& qd_help) {
   sub->add_option("--scenarios", flags.file, "scenario file: a YAML list of {q0, qd}");
-  sub->add_option("--random", flags.random, "N random start/target pairs over the joint domain");
+  sub->add_option("--random", flags.random, "N random start/target pairs over the joint domain (or the --workspace box)");
+  sub->add_option("--workspace", flags.workspace,
+                  "workspace file: YAML {q0: [[lo, hi], ..], qd: [[lo, hi], ..]} in rad, the box random pairs come from");
   sub->add_option("--seed", flags.seed, seed_help)->check(seedCheck());
   sub->add_option("--q0", flags.q0, q0_help);
   sub->add_option("--qd", flags.qd, qd_help);
@@ -297,10 +299,15 @@ std::vector<Scenario> resolveScenarioFlags(const ScenarioFlags& flags, const Arm
   request.file = flags.file;
   request.random = flags.random;
   request.seed = flags.seed;
+  if (!flags.workspace.empty()) request.box = readWorkspaceFile(flags.workspace, arm);
   const int n = arm.dof();
   if (!flags.q0.empty()) request.q0 = parseVectorFlag(flags.q0, n, "--q0");
   if (!flags.qd.empty()) request.qd = parseVectorFlag(flags.qd, n, "--qd");
   return resolveScenarios(request, arm);
+}
+
+WorkspaceBox resolveWorkspace(const ScenarioFlags& flags, const Arm& arm) {
+  return flags.workspace.empty() ? jointDomainBox(arm) : readWorkspaceFile(flags.workspace, arm);
 }
 
 }  // namespace ejtune::cli

@@ -117,6 +117,7 @@ CLI::Validator seedCheck();
 /// The scenario set of tune and verify: --scenarios FILE, --random N, --seed S, --q0/--qd.
 struct ScenarioFlags {
   std::string file, q0, qd;
+  std::string workspace;           ///< --workspace FILE: the box random pairs are drawn from
   std::optional<int> random;
   std::uint64_t seed = 1;
 };
@@ -125,5 +126,7 @@ void addScenarioFlags(CLI::App* sub, ScenarioFlags& flags, const std::string& se
                       const std::string& qd_help);
 /// The set the flags name (resolveScenarios: a bad file or pair is an InputError).
 std::vector<Scenario> resolveScenarioFlags(const ScenarioFlags& flags, const Arm& arm);
+/// The workspace box of the flags: the --workspace file's, else the joint domain.
+WorkspaceBox resolveWorkspace(const ScenarioFlags& flags, const Arm& arm);
 
 }  // namespace ejtune::cli

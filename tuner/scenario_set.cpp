@@ -4,13 +4,13 @@
 
 #include <cmath>
 #include <fstream>
-#include <random>
 
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
 #include "model/output_file.hpp"
 #include "model/yaml_document.hpp"
+#include "tuner/workspace.hpp"
 
 namespace ejtune {
 
@@ -33,10 +33,6 @@ Eigen::VectorXd readVector(const YAML::Node& node, const std::string& path, cons
   }
   return v;
 }
-
-// Uniform in [0, 1) from the top 53 bits: the same numbers on every platform, unlike
-// std::uniform_real_distribution, so a seed names the same scenarios everywhere.
-double unitDraw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
@@ -92,21 +88,7 @@ void writeScenarioFile(const std::string& path, const std::vector<Scenario>& sce
 }
 
 std::vector<Scenario> randomScenarios(const Arm& arm, int count, std::uint64_t seed) {
-  const int n = arm.dof();
-  Eigen::VectorXd lower = Eigen::VectorXd::Constant(n, -M_PI), upper = Eigen::VectorXd::Constant(n, M_PI);
-  if (arm.limits) lower = arm.limits->lower, upper = arm.limits->upper;
-  std::mt19937_64 rng(seed);
-  std::vector<Scenario> scenarios;
-  for (int k = 0; k < count; ++k) {
-    Scenario s;
-    s.q0.resize(n);
-    s.qd.resize(n);
-    for (int i = 0; i < n; ++i) s.q0[i] = lower[i] + (upper[i] - lower[i]) * unitDraw(rng);
-    for (int i = 0; i < n; ++i) s.qd[i] = lower[i] + (upper[i] - lower[i]) * unitDraw(rng);
-    s.origin = "random:" + std::to_string(seed) + "#" + std::to_string(k + 1);
-    scenarios.push_back(std::move(s));
-  }
-  return scenarios;
+  return workspaceSample(jointDomainBox(arm), count, seed);
 }
 
 Scenario seedScenario() {
@@ -131,12 +113,13 @@ std::vector<Scenario> resolveScenarios(const ScenarioRequest& request, const Arm
   if (!request.file.empty()) {
     for (auto& s : readScenarioFile(request.file, n)) set.push_back(std::move(s));
   } else if (request.random) {
-    for (auto& s : randomScenarios(arm, *request.random, request.seed)) set.push_back(std::move(s));
+    const WorkspaceBox box = request.box.value_or(jointDomainBox(arm));
+    for (auto& s : workspaceSample(box, *request.random, request.seed)) set.push_back(std::move(s));
   } else if (set.empty()) {
     if (n == 3)
       set.push_back(seedScenario());
     else
-      set = randomScenarios(arm, kDefaultRandomScenarios, request.seed);
+      set = workspaceSample(request.box.value_or(jointDomainBox(arm)), kDefaultRandomScenarios, request.seed);
   }
   if (set.empty()) throw InputError("--random", 0, "--random", "the scenario set is empty");
   return set;

@@ -11,14 +11,11 @@
 #include <Eigen/Dense>
 
 #include "model/arm.hpp"
+#include "tuner/scenario.hpp"
+#include "tuner/workspace.hpp"
 
 namespace ejtune {
 
-struct Scenario {
-  Eigen::VectorXd q0;   ///< start, at rest
-  Eigen::VectorXd qd;   ///< target q_d
-  std::string origin;   ///< where it came from: "given", "file:LINE", "random:SEED#K", "seed"
-};
 
 /// Reads a scenario file: a YAML list of maps {q0: [...], qd: [...]}, entries numbers or `pi`
 /// expressions ("pi/4"), n per vector. Throws InputError naming the file, line and field.
@@ -41,6 +38,8 @@ struct ScenarioRequest {
   std::uint64_t seed = 1;              ///< --seed S
   std::optional<Eigen::VectorXd> q0;   ///< --q0 (with --qd): always part of the set
   std::optional<Eigen::VectorXd> qd;
+  /// --workspace FILE: random pairs come from its box instead of the joint domain.
+  std::optional<WorkspaceBox> box;
 };
 
 /// The set a request names. Without file or --random: the seed scenario for 3-joint arms,
@@ -49,6 +48,9 @@ std::vector<Scenario> resolveScenarios(const ScenarioRequest& request, const Arm
 
 /// Scenarios the tuner never saw, for verification: `count` random pairs with seed + 1.
 std::vector<Scenario> heldOutScenarios(const Arm& arm, int count, std::uint64_t tuning_seed);
+
+/// The held-out workspace sample of tune (SPEC §5): pairs never seen by the tuner.
+inline constexpr int kDefaultHeldOutPairs = 100;
 
 /// Number of random scenarios used when a non-3-joint arm gets no scenario flags.
 inline constexpr int kDefaultRandomScenarios = 4;

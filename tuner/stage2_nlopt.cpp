@@ -10,6 +10,7 @@
 #include <limits>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "analysis/simulator.hpp"
 
@@ -39,8 +40,9 @@ double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_P
 // z ↔ candidate.
 class Encoding {
  public:
-  Encoding(int n, const SearchBounds& b, UpdateTrigger::Kind trigger, const Eigen::VectorXd& speed_limit)
-      : n_(n), b_(b), trigger_(trigger), speed_limit_(speed_limit) {
+  Encoding(int n, const SearchBounds& b, UpdateTrigger::Kind trigger, const Eigen::VectorXd& speed_limit,
+           std::function<Candidate(const Candidate&)> admit = {})
+      : n_(n), b_(b), trigger_(trigger), speed_limit_(speed_limit), admit_(std::move(admit)) {
     for (int i = 0; i < n; ++i) add(std::log(b.kp_lower[i]), std::log(b.kp_upper[i]), 0.3);
     for (int i = 0; i < n; ++i) add(std::log(b.kd_lower[i]), std::log(b.kd_upper[i]), 0.3);
     if (trigger != UpdateTrigger::Kind::velocity && b.period.upper > b.period.lower) period_ = add(std::log(b.period.lower), std::log(b.period.upper), 0.15);
@@ -86,8 +88,11 @@ class Encoding {
                                           : std::clamp(c.trigger.threshold, b_.threshold.lower, b_.threshold.upper);
     c.trigger.min_dwell = dwell_ >= 0 ? z[dwell_] : std::clamp(c.trigger.min_dwell, b_.min_dwell.lower, b_.min_dwell.upper);
     if (ramp_speed_ >= 0) c.ramp_speed = z[ramp_speed_] * speed_limit_;
-    return c;
+    return admit(c);
   }
+
+  /// The admissible candidate of c (Stage2Options::admit), c itself without a rule.
+  Candidate admit(const Candidate& c) const { return admit_ ? admit_(c) : c; }
 
  private:
   int add(double lo, double hi, double step) {
@@ -100,6 +105,7 @@ class Encoding {
   SearchBounds b_;
   UpdateTrigger::Kind trigger_;
   Eigen::VectorXd speed_limit_;
+  std::function<Candidate(const Candidate&)> admit_;
   int period_ = -1, ramp_ = -1, threshold_ = -1, dwell_ = -1, ramp_speed_ = -1;
   std::vector<double> lower_, upper_, step_;
 };
@@ -339,6 +345,10 @@ ScanGrid scanGrid(const Candidate& start, const Encoding& encoding, const Stage2
     for (double s : kScanRamps)
       if (options.bounds.ramp.contains(s) && taken++ < scan_ramps) ramps.push_back(s);
   }
+  // Admitted points can coincide (every period below a dwell bound becomes the bound): each
+  // (gain set, T, S) is scanned once.
+  std::vector<std::tuple<std::size_t, double, double>> seen;
+  for (std::size_t f = 0; f < g.families.size(); ++f) seen.emplace_back(f, g.families[f].trigger.period, g.families[f].ramp);
   for (double period : periods) {
     std::vector<Candidate> row;
     std::vector<std::size_t> of;
@@ -347,7 +357,11 @@ ScanGrid scanGrid(const Candidate& start, const Encoding& encoding, const Stage2
         Candidate c = g.families[f];
         c.trigger.period = period;
         c.ramp = ramp;
-        if (period != g.families[f].trigger.period || ramp != g.families[f].ramp) row.push_back(c), of.push_back(f);
+        c = encoding.admit(c);
+        const std::tuple<std::size_t, double, double> key{f, c.trigger.period, c.ramp};
+        if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+        seen.push_back(key);
+        row.push_back(c), of.push_back(f);
       }
     if (!row.empty()) g.rows.push_back(std::move(row)), g.row_families.push_back(std::move(of));
   }
@@ -418,7 +432,7 @@ Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidat
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.max_seconds));
   const double cpu_deadline = processCpuSeconds() + options.max_cpu_seconds;
   const int n = static_cast<int>(start_candidate.kd.size());
-  const Encoding encoding(n, options.bounds, options.trigger, options.run.limits.speed);
+  const Encoding encoding(n, options.bounds, options.trigger, options.run.limits.speed, options.admit);
   Stage2Result result;
   const Candidate start = encoding.decode(encoding.encode(start_candidate).data(), start_candidate);
 

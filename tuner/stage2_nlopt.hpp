@@ -20,6 +20,7 @@
 // commanded torque above the limit adds a penalty larger than any feasible score.
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -51,6 +52,9 @@ struct Stage2Options {
   int scan_ramps = 7;                  ///< ramps of the scan: the first of 0, 0.3, 0.6, 1, 1.5, 2, 3 s in range
   double scan_runs = 260.0;            ///< simulations the scan may take (candidates × scenarios)
   double scan_cpu_share = 0.5;         ///< share of max_cpu_seconds the scan may take
+  /// Maps every candidate the stage simulates to an admissible one (strict mode: the period
+  /// raised to the dwell bound, dwell_bound.hpp); empty: every point of the box is admissible.
+  std::function<Candidate(const Candidate&)> admit;
   bool progress = false;
 };
 

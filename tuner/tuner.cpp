@@ -218,8 +218,9 @@ PredictedPeaks predictedPeaks(const TuningCases& cases, const Candidate& candida
 }
 
 // Step 4a: what stage 2 simulates with, and its budgets.
+// Strict mode: every candidate's period raised to the dwell bound (tuner/dwell_bound.hpp).
 Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const SearchBounds& bounds, const TuneOptions& options, const TuneResult& result,
-                            const Say& say) {
+                            const DwellBound* dwell, const Say& say) {
   Stage2Options s2;
   s2.bounds = bounds;
   s2.trigger = options.trigger;
@@ -257,6 +258,7 @@ Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const Sear
   s2.alternatives.push_back(withRampSpeed(textbookCandidate(arm, bounds), options.limits));
   s2.alternatives.back().trigger.kind = options.trigger;
   s2.progress = options.progress;
+  if (dwell && !dwell->empty()) s2.admit = [dwell](const Candidate& c) { return dwell->admit(c); };
   return s2;
 }
 
@@ -398,6 +400,25 @@ void judgeVerification(const TuneOptions& options, TuneResult& result) {
     result.warnings.push_back(count(held.scenarios - held.converged, held.scenarios, "held-out scenarios did not converge"));
   if (held.scenarios && held.within_limits < held.scenarios)
     result.warnings.push_back(count(held.scenarios - held.within_limits, held.scenarios, "held-out scenarios " + above));
+}
+
+// Step 7b: the held-out workspace sample's statistics, what strict claims (proven, or simulated
+// on N pairs), and the warning for actuators without limits.
+void judgeWorkspace(const TuneOptions& options, const WorkspaceBox& box, const DwellBound& dwell, TuneResult& result,
+                    const Say& say) {
+  std::vector<ScenarioOutcome> held;
+  for (const ScenarioOutcome& o : result.verification->outcomes)
+    if (o.held_out) held.push_back(o);
+  if (!held.empty()) {
+    result.workspace = summarizeWorkspace(held, options.held_out_seed, box.source);
+    say(result.workspace->briefReport());
+  }
+  const bool certified = !result.alpha_result || result.alpha_result->certified;
+  result.claim = strictClaim(options.mode == TuneMode::strict, result.check->conditions.all_hold, certified, result.gains,
+                             dwell, result.workspace ? result.workspace->pairs : 0,
+                             result.workspace ? result.workspace->converged : 0);
+  if (const auto w = unboundedActuatorWarning(options.limits, result.workspace.value_or(WorkspaceSummary{})))
+    result.warnings.push_back(*w);
 }
 
 }  // namespace
@@ -556,10 +577,22 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   }
   result.predicted_peaks = predictedPeaks(cases, start, options.limits, "stage 1's point", say);
 
-  Stage2Options s2 = stage2Options(arm, cases, *bounds, options, result, say);
+  // Strict: a timer period must let the slowest inner-loop mode settle (tuner/dwell_bound.hpp).
+  const WorkspaceBox box = options.workspace.value_or(jointDomainBox(arm));
+  // The claim reports the bound in every mode; strict with --dwell settle imposes it.
+  const DwellBound dwell(plant, scenarios, box);
+  const bool impose = options.mode == TuneMode::strict && options.settle_dwell;
+  Stage2Options s2 = stage2Options(arm, cases, *bounds, options, result, impose ? &dwell : nullptr, say);
   if (options.limits.any()) stretchStarts(cases, *bounds, start, s2, runner, say);
   result.stage2 = runStage2(cases, start, s2, runner);
   if (robust && !cancelled()) refineRobust(scenarios, options, s2, list.probe, cases, result, runner, say);
+  if (!cancelled() && options.adversarial.rounds > 0) {
+    AdversarialOptions a = options.adversarial;
+    a.box = box;
+    result.adversarial = adversarialRounds(cases, *result.stage2, s2, a, runner, say);
+  }
+  result.tuning_scenarios = cases.scenarios;
+  const std::vector<Scenario>& tuning_set = result.tuning_scenarios;
   if (cancelled()) result.interrupted = "in stage 2 (the best candidate simulated so far is kept, unverified)";
   say("stage 2 (NLopt): worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
@@ -577,17 +610,18 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   v.progress = options.progress;
   if (!result.interrupted.empty()) return finish(result);
   v.run.cancel = options.cancel;
-  result.verification = verifyWith(runner, plant, result.gains, scenarios, held_out, v);
+  result.verification = verifyWith(runner, plant, result.gains, tuning_set, held_out, v);
   say(result.verification->briefReport());
   const char* incomplete = "in verification (the tuned gains are kept, their verification is incomplete)";
   if (cancelled()) return result.interrupted = incomplete, finish(result);
 
   judgeVerification(options, result);
+  judgeWorkspace(options, box, dwell, result, say);
   if (robust) {
-    verifyRobust(list, scenarios, held_out, v, result, runner, say);
+    verifyRobust(list, tuning_set, held_out, v, result, runner, say);
     if (cancelled()) return result.interrupted = incomplete, finish(result);
     judgeRobust(options, result);
-    if (options.robust.compare_nominal) compareNominal(arm, list, scenarios, held_out, options, v, result, runner, say);
+    if (options.robust.compare_nominal) compareNominal(arm, list, tuning_set, held_out, options, v, result, runner, say);
     if (cancelled()) result.robustness->nominal.reset();  // a comparison cut short compares nothing
   }
   return finish(result);
@@ -607,6 +641,10 @@ nlohmann::json TuneResult::toJson() const {
   if (predicted && tuned_peaks) j["predicted"]["peaks"] = tuned_peaks->toJson(limits);
   if (stage1 && predicted_peaks) j["stage1_predicted_peaks"] = predicted_peaks->toJson(limits);
   j["verification"] = verification ? verification->toJson() : nlohmann::json();
+  if (verification && workspace) j["verification"]["workspace"] = workspace->toJson();
+  j["tuning_scenarios"] = static_cast<int>(tuning_scenarios.size());
+  j["adversarial"] = adversarial ? adversarial->toJson() : nlohmann::json();
+  j["claim"] = claim ? claim->toJson() : nlohmann::json();
   j["robustness"] = robustness ? robustness->toJson(gainsJson) : nlohmann::json();
   j["stages"] = {{"ipopt", stage1 ? stage1->toJson() : nlohmann::json()},
                  {"nlopt", stage2 ? stage2->toJson() : nlohmann::json()}};
@@ -636,6 +674,8 @@ std::string TuneResult::briefReport() const {
   s << ", ramp " << gains.ramp << " s";
   if (gains.ramp_speed.size()) s << " at most " << vectorText(gains.ramp_speed) << " rad/s";
   if (verification) s << "\n" << verification->briefReport();
+  if (workspace) s << "\n" << workspace->briefReport();
+  if (claim) s << "\nclaim: " << claim->statement;
   if (robustness) s << "\n" << robustness->briefReport();
   for (const auto& w : warnings) s << "\nWARNING: " << w;
   return s.str();

@@ -29,6 +29,10 @@
 #include "tuner/peak_prediction.hpp"
 #include "tuner/robustness.hpp"
 #include "tuner/verification.hpp"
+#include "tuner/adversarial.hpp"
+#include "tuner/dwell_bound.hpp"
+#include "tuner/workspace.hpp"
+#include "tuner/workspace_summary.hpp"
 
 namespace ejtune {
 
@@ -72,6 +76,15 @@ struct TuneOptions {
   bool progress = false;                  ///< progress lines on stderr
   /// With an uncertain arm: the plants of robust tuning and of its verification (robustness.hpp).
   RobustOptions robust;
+  /// The workspace (SPEC §5): the box the adversarial rounds draw from (empty: the joint
+  /// domain) and the rounds themselves (adversarial.hpp; its box is set from this one).
+  std::optional<WorkspaceBox> workspace;
+  /// Strict: every timer period at least ramp + the settle time of the slowest inner-loop mode
+  /// (dwell_bound.hpp), so that the proof of (a)–(d), for iterations that reach rest, applies.
+  bool settle_dwell = false;
+  AdversarialOptions adversarial;
+  /// The seed the held-out scenarios were drawn with (reported with their workspace summary).
+  std::uint64_t held_out_seed = 2;
   /// Under mpirun: the ranks that serve tune's runs, holding `plants` (tunePlantList of this arm
   /// and these options); tune runs on rank 0. Both empty: this process's threads alone.
   TaskExecutor* executor = nullptr;
@@ -104,6 +117,10 @@ struct TuneResult {
   std::optional<Stage1Result> stage1;
   std::optional<Stage2Result> stage2;
   std::optional<VerificationResult> verification;
+  std::vector<Scenario> tuning_scenarios;  ///< the final tuning set: the given ones, then the adversarial rounds'
+  std::optional<AdversarialReport> adversarial;  ///< the workspace rounds (adversarial.hpp)
+  std::optional<WorkspaceSummary> workspace;     ///< the held-out workspace sample (verification's held-out pairs)
+  std::optional<StrictClaim> claim;              ///< what is proven and what only simulated (dwell_bound.hpp)
   std::optional<RobustnessReport> robustness;  ///< an uncertain arm: the plants, the nominal optimum beside
   std::vector<std::string> warnings;      ///< everything a user must not miss (relaxed mode: failures)
   std::string interrupted;                ///< the stage the run was stopped in ("" when it ran to the end)

@@ -1,0 +1,121 @@
+#include "tuner/adversarial.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace ejtune {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// The polish scans 3 periods × 2 ramps around the incumbent, driver A alone (as robust tuning's).
+constexpr int kPolishScanPeriods = 3;
+constexpr int kPolishScanRamps = 2;
+
+nlohmann::json optionalJson(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
+std::string timeText(const std::optional<double>& t) { return t ? std::to_string(*t) + " s" : "not converged"; }
+
+// The slowest probe case: its index and t_c (∞ when it did not converge or broke a limit).
+struct Slowest {
+  std::size_t index = 0;
+  double time = -1.0;
+  int converged = 0;
+};
+
+Slowest slowestOf(const std::vector<ScenarioOutcome>& outcomes) {
+  Slowest s;
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    const ScenarioOutcome& o = outcomes[k];
+    const bool ok = o.converged && !(o.limit_excess > 1e-9);
+    s.converged += ok ? 1 : 0;
+    const double t = ok ? *o.convergence_time : kInfinity;
+    if (t > s.time) s.time = t, s.index = k;
+  }
+  return s;
+}
+
+// Stage 2 again from the incumbent on the grown set, with a smaller budget.
+void polish(const TuningCases& cases, Stage2Result& stage2, Stage2Options s2, const AdversarialOptions& options,
+            double probe_time, const CaseRunner& runner) {
+  s2.evaluations = std::max(1L, std::lround(options.refine_share * static_cast<double>(s2.evaluations)));
+  s2.global = false;
+  s2.alternatives.clear();
+  s2.scan_periods = kPolishScanPeriods;
+  s2.scan_ramps = kPolishScanRamps;
+  s2.max_cpu_seconds = options.refine_cpu_share * s2.max_cpu_seconds;
+  if (std::isfinite(probe_time)) s2.predicted_time = probe_time;
+  const Stage2Result before = stage2;
+  stage2 = runStage2(cases, before.best, s2, runner);
+  stage2.evaluations += before.evaluations;
+  stage2.seconds += before.seconds;
+  stage2.start_score = before.start_score;
+  stage2.alternative_scores = before.alternative_scores;
+  std::vector<Stage2Driver> drivers = before.drivers;
+  for (Stage2Driver d : stage2.drivers) d.algorithm = "workspace " + d.algorithm, drivers.push_back(d);
+  stage2.drivers = drivers;
+}
+
+}  // namespace
+
+nlohmann::json AdversarialRound::toJson() const {
+  return {{"round", round},
+          {"probed", probed},
+          {"probe_converged", probe_converged},
+          {"probe_worst_time", optionalJson(probe_worst)},
+          {"tuned_worst_time", optionalJson(tuned_worst)},
+          {"added", added.empty() ? nlohmann::json() : nlohmann::json(added)},
+          {"polished_worst_time", optionalJson(polished_worst)},
+          {"evaluations", evaluations}};
+}
+
+nlohmann::json AdversarialReport::toJson() const {
+  nlohmann::json j = nlohmann::json::array();
+  for (const AdversarialRound& r : rounds) j.push_back(r.toJson());
+  return {{"rounds", j}, {"added", static_cast<int>(added.size())}};
+}
+
+AdversarialReport adversarialRounds(TuningCases& cases, Stage2Result& stage2, const Stage2Options& s2,
+                                    const AdversarialOptions& options, const CaseRunner& runner,
+                                    const std::function<void(const std::string&)>& say) {
+  AdversarialReport report;
+  RunSettings run = s2.run;
+  run.adaptive = false;
+  run.min_horizon = run.max_horizon;  // runs end once converged is decided (stop_when_converged)
+  for (int r = 1; r <= options.rounds; ++r) {
+    if (s2.run.cancel && s2.run.cancel->load()) break;
+    AdversarialRound round;
+    round.round = r;
+    round.tuned_worst = stage2.score.converged && stage2.score.within_limit ? stage2.score.worst_time : std::nullopt;
+    const std::vector<Scenario> probe = workspaceSample(options.box, options.probe_pairs, options.seed * 1000 + r, "probe");
+    const TuningCases probe_cases(cases.plants, probe);
+    const std::vector<ScenarioOutcome> outcomes = runner.runAll(caseJobs(probe_cases, loopGains(stage2.best), run));
+    const Slowest slowest = slowestOf(outcomes);
+    round.probed = static_cast<int>(outcomes.size());
+    round.probe_converged = slowest.converged;
+    round.probe_worst = std::isfinite(slowest.time) ? std::optional(slowest.time) : std::nullopt;
+    const double tuned = round.tuned_worst.value_or(kInfinity);
+    const bool worse = !std::isfinite(tuned) ? false : slowest.time > tuned + options.margin;
+    if (worse) {
+      Scenario added = probe_cases.scenario(slowest.index);
+      added.origin = "workspace round " + std::to_string(r) + ": " + added.origin;
+      round.added = added.origin;
+      cases.scenarios.push_back(added);
+      report.added.push_back(added);
+      const long before = stage2.evaluations;
+      polish(cases, stage2, s2, options, slowest.time, runner);
+      round.evaluations = stage2.evaluations - before;
+      round.polished_worst = stage2.score.converged ? stage2.score.worst_time : std::nullopt;
+    }
+    if (say)
+      say("workspace round " + std::to_string(r) + ": the incumbent on " + std::to_string(round.probed) +
+          " fresh pairs: " + std::to_string(round.probe_converged) + " converged, slowest " +
+          timeText(round.probe_worst) + " (tuned worst " + timeText(round.tuned_worst) + ")" +
+          (worse ? "; added, polished to " + timeText(round.polished_worst) : "; none added"));
+    report.rounds.push_back(round);
+    if (!worse) break;
+  }
+  return report;
+}
+
+}  // namespace ejtune
