@@ -28,8 +28,8 @@ CASES=(
   "medium strict, robust: payload 0:3, springs ±15 %|2100,4500,1500|--mode strict --payload 0:3 --stiffness-tolerance 0.15|200 150 0.3"
 )
 
-echo "| scenario | seed gains' time [s] | tuned time [s] | speed-up | tuned peak torque [Nm] | conditions | tune wall [s] | tune CPU [s] |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| scenario | seed move: seed gains [s] | seed move: tuned [s] | speed-up | workspace, tuned: converged, median / p90 / worst [s] | workspace, seed gains | tuned peak torque on the workspace [Nm] | conditions | tune wall [s] | tune CPU [s] |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 for entry in "${CASES[@]}"; do
   IFS='|' read -r name K flags seed <<< "$entry"
   read -r kp kd beta <<< "$seed"
@@ -37,6 +37,11 @@ for entry in "${CASES[@]}"; do
   /usr/bin/time -f "%e %U %S" -o "$WORK/time" "$EJTUNE" tune "$ARM" --stiffness "$K" $flags --quiet --json \
     > "$WORK/tune.json" 2> "$WORK/tune.err" || true
   "$EJTUNE" verify "$ARM" --stiffness "$K" --kp "$kp" --kd "$kd" --beta "$beta" --period 3 --json > "$WORK/seed.json"
+  # The seed gains on tune's held-out workspace sample (100 pairs, seed 1 + 1).
+  # shellcheck disable=SC2086
+  "$EJTUNE" verify "$ARM" --stiffness "$K" --kp "$kp" --kd "$kd" --beta "$beta" --period 3 --random 100 --seed 2 \
+    $(grep -o -- '--payload [^ ]*\|--stiffness-tolerance [^ ]*\|--torque-limit [^ ]*' <<< "$flags" | tr '\n' ' ') \
+    --json > "$WORK/seed_ws.json"
   /usr/bin/python3 - "$name" "$WORK" <<'PY'
 import json, sys
 name, work = sys.argv[1:3]
@@ -48,8 +53,13 @@ t = e["convergence_time"]
 c = tune["conditions"]
 held = [x for x in tune["verification"]["per_scenario"] if x["held_out"]]
 conds = "(a)–(d) hold" if c["all_hold"] else "violated: " + ",".join(k for k in "abcd" if not c["conditions"][k]["holds"])
-print(f"| {name} | {t_seed:.2f} | {t:.2f} | {t_seed / t:.1f}× | {', '.join(str(round(x)) for x in e['peak_demanded_torque'])} "
-      f"| {conds} | {wall:.1f} | {user + system:.1f} |")
+seed_ws = json.load(open(f"{work}/seed_ws.json"))["workspace"]
+def ws(w):
+    f = lambda t: "∞" if t is None else f"{t:.1f}"
+    return f"{w['converged']}/{w['pairs']}, {f(w['median_time'])} / {f(w['p90_time'])} / {f(w['worst_time'])}"
+peaks = [max(x["peak_demanded_torque"][j] for x in held) for j in range(len(e["peak_demanded_torque"]))]
+print(f"| {name} | {t_seed:.2f} | {t:.2f} | {t_seed / t:.1f}× | {ws(tune['verification']['workspace'])} | {ws(seed_ws)} "
+      f"| {', '.join(str(round(x)) for x in peaks)} | {conds} | {wall:.1f} | {user + system:.1f} |")
 print(f"{name}: held-out {sum(x['converged'] for x in held)}/{len(held)} converged, worst "
       f"{max((x['convergence_time'] or float('nan')) for x in held):.2f} s; gains {tune['gains']}", file=sys.stderr)
 PY

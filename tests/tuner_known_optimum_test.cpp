@@ -45,6 +45,7 @@ TEST(KnownOptimum, SecondOrderLimitOfOneStiffLink) {
   options.bounds.ramp = Range{0.0, 0.0};
   options.stage2_evaluations = 300;
   options.threads = 2;
+  options.adversarial.rounds = 0;  // the known optimum is the one scenario's (other steps have others)
   const Scenario scenario{Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, step), "test"};
   const TuneResult result = tune(arm, {scenario}, {}, options);
 

@@ -27,6 +27,7 @@ TuneOptions quickOptions(TuneMode mode) {
   o.scan_ramps = 2;
   o.global = false;
   o.threads = 2;
+  o.adversarial.rounds = 0;  // the given scenarios alone
   return o;
 }
 
@@ -125,6 +126,11 @@ TEST(TuneJson, HasTheSpecKeys) {
     EXPECT_TRUE(j["verification"].contains(key)) << key;
   EXPECT_EQ(j["verification"]["per_scenario"].size(), 1u);
   EXPECT_EQ(j["mode"], "relaxed");
+  EXPECT_EQ(j["tuning_scenarios"], 1);
+  EXPECT_TRUE(j["adversarial"].is_null());  // no rounds asked
+  ASSERT_TRUE(j["claim"].is_object());
+  EXPECT_FALSE(j["claim"]["conditions_proven"].get<bool>());  // relaxed proves nothing
+  EXPECT_NE(j["claim"]["statement"].get<std::string>().find("relaxed: nothing is proven"), std::string::npos);
 }
 
 }  // namespace

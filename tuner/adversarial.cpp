@@ -65,6 +65,7 @@ nlohmann::json AdversarialRound::toJson() const {
           {"probe_worst_time", optionalJson(probe_worst)},
           {"tuned_worst_time", optionalJson(tuned_worst)},
           {"added", added.empty() ? nlohmann::json() : nlohmann::json(added)},
+          {"rejected", rejected.empty() ? nlohmann::json() : nlohmann::json(rejected)},
           {"polished_worst_time", optionalJson(polished_worst)},
           {"evaluations", evaluations}};
 }
@@ -95,23 +96,39 @@ AdversarialReport adversarialRounds(TuningCases& cases, Stage2Result& stage2, co
     round.probe_converged = slowest.converged;
     round.probe_worst = std::isfinite(slowest.time) ? std::optional(slowest.time) : std::nullopt;
     const double tuned = round.tuned_worst.value_or(kInfinity);
-    const bool worse = !std::isfinite(tuned) ? false : slowest.time > tuned + options.margin;
+    bool worse = std::isfinite(tuned) && slowest.time > tuned + options.margin;
     if (worse) {
       Scenario added = probe_cases.scenario(slowest.index);
       added.origin = "workspace round " + std::to_string(r) + ": " + added.origin;
       round.added = added.origin;
       cases.scenarios.push_back(added);
       report.added.push_back(added);
-      const long before = stage2.evaluations;
+      const Stage2Result incumbent = stage2;
       polish(cases, stage2, s2, options, slowest.time, runner);
-      round.evaluations = stage2.evaluations - before;
+      round.evaluations = stage2.evaluations - incumbent.evaluations;
       round.polished_worst = stage2.score.converged ? stage2.score.worst_time : std::nullopt;
+      // A cut that no gains in reach satisfy (converged within every limit on the grown set) is
+      // not kept: the incumbent stays, the pair is reported, and the rounds end. A torque limit
+      // can make a large move infeasible for any gains; trading the given scenarios for it would
+      // lose what was won (seed arm, medium K, torque-limited: 0/1 on the seed move after it).
+      if (!(stage2.score.converged && stage2.score.within_limit)) {
+        const long spent = stage2.evaluations - incumbent.evaluations;
+        stage2 = incumbent;
+        stage2.evaluations += spent;
+        cases.scenarios.pop_back();
+        report.added.pop_back();
+        round.rejected = round.added;
+        round.added.clear();
+        worse = false;  // ends the loop below
+      }
     }
     if (say)
       say("workspace round " + std::to_string(r) + ": the incumbent on " + std::to_string(round.probed) +
           " fresh pairs: " + std::to_string(round.probe_converged) + " converged, slowest " +
           timeText(round.probe_worst) + " (tuned worst " + timeText(round.tuned_worst) + ")" +
-          (worse ? "; added, polished to " + timeText(round.polished_worst) : "; none added"));
+          (worse                   ? "; added, polished to " + timeText(round.polished_worst)
+           : !round.rejected.empty() ? "; the polish found no gains converging within the limits on it too: not added"
+                                     : "; none added"));
     report.rounds.push_back(round);
     if (!worse) break;
   }

@@ -38,6 +38,7 @@ struct AdversarialRound {
   std::optional<double> probe_worst;   ///< slowest probe's t_c (empty: one did not converge)
   std::optional<double> tuned_worst;   ///< the incumbent's worst on the tuning set before the round
   std::string added;                ///< the pair that joined ("" when none did: the loop ends)
+  std::string rejected;             ///< a pair no polished gains converged on within the limits (not kept)
   std::optional<double> polished_worst;  ///< after the polish, on the grown set
   long evaluations = 0;             ///< the polish's simulated candidates
   nlohmann::json toJson() const;

@@ -369,7 +369,14 @@ void splitAndCheck(const Arm& arm, const Eigen::VectorXd& K_conditions, const st
 void judgeVerification(const TuneOptions& options, TuneResult& result) {
   const bool strict = options.mode == TuneMode::strict;
   const ConditionsResult& conditions = result.check->conditions;
-  const VerificationSummary tuning = result.verification->tuning(), held = result.verification->heldOut();
+  // Strict feasibility is judged on the given scenarios; the pairs the adversarial rounds added
+  // are the workspace's hardest found, and a failure there is a warning, as on the held-out ones.
+  const std::size_t given = result.tuning_scenarios.size() - (result.adversarial ? result.adversarial->added.size() : 0);
+  const std::vector<ScenarioOutcome>& all = result.verification->outcomes;
+  const VerificationSummary tuning = summarize({all.begin(), all.begin() + static_cast<long>(given)});
+  const VerificationSummary added =
+      summarize({all.begin() + static_cast<long>(given), all.begin() + static_cast<long>(result.tuning_scenarios.size())});
+  const VerificationSummary held = result.verification->heldOut();
   auto count = [](int bad, int of, const std::string& what) {
     return std::to_string(bad) + " of " + std::to_string(of) + " " + what;
   };
@@ -396,6 +403,12 @@ void judgeVerification(const TuneOptions& options, TuneResult& result) {
     result.warnings.push_back(count(tuning.scenarios - tuning.converged, tuning.scenarios, "tuning scenarios did not converge"));
   if (tuning.within_limits < tuning.scenarios)
     result.warnings.push_back(count(tuning.scenarios - tuning.within_limits, tuning.scenarios, "tuning scenarios " + above));
+  if (added.scenarios && !added.allConverged())
+    result.warnings.push_back(count(added.scenarios - added.converged, added.scenarios,
+                                    "pairs the workspace rounds added did not converge"));
+  if (added.scenarios && added.within_limits < added.scenarios)
+    result.warnings.push_back(count(added.scenarios - added.within_limits, added.scenarios,
+                                    "pairs the workspace rounds added " + above));
   if (held.scenarios && !held.allConverged())
     result.warnings.push_back(count(held.scenarios - held.converged, held.scenarios, "held-out scenarios did not converge"));
   if (held.scenarios && held.within_limits < held.scenarios)

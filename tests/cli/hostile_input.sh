@@ -126,7 +126,7 @@ expect_bad "--kp ''" "--kp" "an empty value" -- check "$SEED" --kp "" --kd 200 -
 expect_bad "--samples ''" "--samples" "an empty value" -- alpha "$SEED" --samples ""
 expect_bad "--stiffness 1e308" "--stiffness" "at most 1e9" -- tune "$SEED" --stiffness 1e308
 expect_bad "tune --random 100000" "--random" "at most 100" -- tune "$SEED" --random 100000
-expect_bad "tune --holdout 1000" "--holdout" "at most 100" -- tune "$SEED" --holdout 1000
+expect_bad "tune --holdout 100000" "--holdout" "at most 1000" -- tune "$SEED" --holdout 100000
 expect_bad "verify --random 100000" "--random" "at most 1000" -- verify "$SEED" "${GAINS[@]}" --random 100000
 expect_bad "alpha --samples 1e9" "--samples" "at most 1e+08" -- alpha "$SEED" --samples 1e9 --max-seconds 1e9
 expect_bad "usage error: unknown flag" "--no-such-flag" -- simulate "$SEED" "${GAINS[@]}" "${RUN[@]}" --no-such-flag

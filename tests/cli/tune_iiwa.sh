@@ -109,7 +109,8 @@ for mode in ("strict", "relaxed"):
     # verify reproduces the tuner's verification of the tuning scenarios.
     verify = json.load(open(f"{work}/{mode}.verify.json"))
     tuned = [o for o in tune["verification"]["per_scenario"] if not o["held_out"]]
-    assert verify["converged"] == verify["scenarios"] == len(tuned) == 3, verify
+    # The 3 given pairs, then those the adversarial workspace rounds added (scenarios.yaml has all).
+    assert verify["converged"] == verify["scenarios"] == len(tuned) == tune["tuning_scenarios"] >= 3, verify
     assert abs(verify["worst_time"] - tune["verification"]["tuning"]["worst_time"]) <= 1e-9
 
     # Every claimed convergence, re-simulated with 100× tighter integration.

@@ -55,8 +55,8 @@ assert t_tuned * 4 <= t_seed, f"not 4x sooner: {t_tuned} vs {t_seed}"
 # Held-out pairs (drawn with another seed, never seen by the tuner), in the reference too.
 held = yaml.safe_load(open(f"{work}/tuned/held_out.yaml"))
 entries = [e for e in tune["verification"]["per_scenario"] if e["held_out"]]
-assert len(held) == len(entries) == 4
-for h, e in zip(held, entries):
+assert len(held) == len(entries) == 100  # the default held-out workspace sample (SPEC §5)
+for h, e in list(zip(held, entries))[:4]:  # the reference on four of them (tune_workspace.sh: twenty of its own)
     assert max(abs(a - b) for a, b in zip(h["qd"], e["qd"])) < 1e-12
     assert e["converged"], e
     r = reference.tuned(g, h["q0"], h["qd"], e["convergence_time"])
