@@ -217,8 +217,19 @@ void bindVerifyAndTune(py::module_& m) {
         py::object callback;
         o.progress = progressFrom(kw, callback, o.on_progress);
         const std::vector<Scenario> scenarios = scenariosFrom(kw, arm);
-        const long holdout = kw.count("holdout", 0).value_or(4);
+        const long holdout = kw.count("holdout", 0).value_or(kDefaultHeldOutPairs);
         const auto seed = static_cast<std::uint64_t>(kw.count("seed", 0).value_or(1));
+        o.adversarial.rounds = static_cast<int>(kw.count("rounds", 0).value_or(o.adversarial.rounds));
+        o.adversarial.probe_pairs = static_cast<int>(kw.count("probe_pairs", 1).value_or(o.adversarial.probe_pairs));
+        if (holdout > kMaxScenarios) kw.fail("holdout", "at most " + std::to_string(kMaxScenarios) + " held-out pairs");
+        if (o.adversarial.rounds > 20) kw.fail("rounds", "at most 20 adversarial rounds");
+        if (o.adversarial.probe_pairs > 100) kw.fail("probe_pairs", "at most 100 pairs per round");
+        o.adversarial.seed = seed;
+        o.held_out_seed = seed + 1;
+        if (const auto dwell = kw.text("dwell")) {
+          if (*dwell != "settle" && *dwell != "any") kw.fail("dwell", "must be settle or any, not '" + *dwell + "'");
+          o.settle_dwell = *dwell == "settle";
+        }
         kw.finish();
         kw.raise(o.problem());
         resolveBounds(o.bounds, arm.drives.stiffness, arm.drives.rotor_inertia);  // checks them now
@@ -231,7 +242,7 @@ void bindVerifyAndTune(py::module_& m) {
       },
       py::arg("arm"),
       "Gains that converge fastest on a scenario set (SPEC §5). Keywords as `ejtune tune`: stiffness, mode "
-      "('strict'), scenarios=FILE, random, seed, q0, qd, holdout, torque_limit, speed_limit, trigger, tol, model, "
+      "('strict'), scenarios=FILE, random, seed, q0, qd, holdout (100), rounds (2), probe_pairs (24), dwell, torque_limit, speed_limit, trigger, tol, model, "
       "alpha, surrogate, kp_range=(lo, hi), ..., evaluations, time_budget, max_horizon, threads, no_global; "
       "with payload=, stiffness_tolerance= or mass_tolerance= robust tuning, and plants, tuning_plants, plant_seed, "
       "no_nominal. "
