@@ -32,6 +32,7 @@ struct TuneFlags {
   int rounds = 2, probe_pairs = 24;
   std::string dwell = "any";
   long evaluations = 900;
+  std::string work_budget;
   std::string time_budget, max_horizon;
   unsigned threads = 0;
   bool no_global = false;
@@ -116,6 +117,7 @@ int run(const TuneFlags& f) {
                                                     " scenarios (each is simulated for every candidate); verify takes more");
   if (f.evaluations < 1) throw InputError("--evaluations", 0, "--evaluations", "must be at least 1");
   options.stage2_evaluations = f.evaluations;
+  options.stage2_work = positiveScalarFlag(f.work_budget, "--work-budget", options.stage2_work);
   setTimeBudget(options, positiveScalarFlag(f.time_budget, "--time-budget", options.stage2_cpu_seconds));
   options.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.max_horizon);
   options.threads = clampThreads(f.threads, "--threads");
@@ -247,7 +249,10 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--threshold-range", flags->threshold_range, "velocity threshold range [rad/s] (default 1e-3:1)");
   sub->add_option("--min-dwell-range", flags->min_dwell_range, "minimum dwell range [s] (default 0.1:3)");
   sub->add_option("--evaluations", flags->evaluations, "simulated candidates per stage-2 driver (default 900)");
-  sub->add_option("--time-budget", flags->time_budget, "the search's CPU-time guard, all threads: stage 2's (default 56, ≈ 28 s on 2 cores); stage 1's and stage 2's wall-time guard follow in proportion (3 s and 180 s to 56)");
+  sub->add_option("--work-budget", flags->work_budget,
+                  "stage 2's work budget: integrator steps × joints², all runs (default 1.2e8; the same on every "
+                  "machine, so the same gains)");
+  sub->add_option("--time-budget", flags->time_budget, "the search's CPU-time guard, all threads: stage 2's (default 90, ≈ 45 s on 2 cores); stage 1's and stage 2's wall-time guard follow in proportion (6 s and 288 s to 90). A guard, not the budget: --work-budget ends the search");
   sub->add_option("--duration,--max-horizon", flags->max_horizon, "longest verification horizon per scenario [s] (default 240)");
   sub->add_option("--threads", flags->threads, "simulation threads (default: all cores)");
   sub->add_option("--tuning-plants", flags->tuning_plants,

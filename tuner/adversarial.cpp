@@ -44,10 +44,12 @@ void polish(const TuningCases& cases, Stage2Result& stage2, Stage2Options s2, co
   s2.scan_periods = kPolishScanPeriods;
   s2.scan_ramps = kPolishScanRamps;
   s2.max_cpu_seconds = options.refine_cpu_share * s2.max_cpu_seconds;
+  s2.work_budget = options.refine_cpu_share * s2.work_budget;
   if (std::isfinite(probe_time)) s2.predicted_time = probe_time;
   const Stage2Result before = stage2;
   stage2 = runStage2(cases, before.best, s2, runner);
   stage2.evaluations += before.evaluations;
+  stage2.work += before.work;
   stage2.seconds += before.seconds;
   stage2.start_score = before.start_score;
   stage2.alternative_scores = before.alternative_scores;
@@ -113,8 +115,10 @@ AdversarialReport adversarialRounds(TuningCases& cases, Stage2Result& stage2, co
       // lose what was won (seed arm, medium K, torque-limited: 0/1 on the seed move after it).
       if (!(stage2.score.converged && stage2.score.within_limit)) {
         const long spent = stage2.evaluations - incumbent.evaluations;
+        const double work = stage2.work - incumbent.work;
         stage2 = incumbent;
         stage2.evaluations += spent;
+        stage2.work += work;
         cases.scenarios.pop_back();
         report.added.pop_back();
         round.rejected = round.added;

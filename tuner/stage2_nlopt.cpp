@@ -128,6 +128,7 @@ struct Driver {
   std::vector<double> best_z;
   Stage2Score best_score;
   long budget = 0;  // evaluations left
+  double work_budget = kInf;  // work this driver may spend (Stage2Options::work_budget)
   const char* guard = "";  // the time guard that stopped it, if one did
 
   double horizon(const Candidate& c) const {
@@ -140,7 +141,7 @@ struct Driver {
   }
 
   double evaluate(const double* z) {
-    if (budget <= 0 || cancelled()) throw nlopt::forced_stop();
+    if (budget <= 0 || cancelled() || report.work >= work_budget) throw nlopt::forced_stop();
     // Which guard ended the search is part of the result (tune.json: stages.nlopt.drivers[].stop).
     if (processCpuSeconds() > cpu_deadline) guard = "CPU-time guard", throw nlopt::forced_stop();
     if (Clock::now() > deadline) guard = "wall-time guard", throw nlopt::forced_stop();
@@ -154,6 +155,7 @@ struct Driver {
     if (std::isfinite(best) && best_score.converged && best_score.within_limit)
       run.converge_by = best + settleWindow(c.trigger, true);
     const Stage2Score s = scoreCandidate(cases, c, run, horizon(c), false, runner);
+    report.work += s.work;
     if (s.value < best) {
       best = s.value;
       best_z.assign(z, z + encoding.size());
@@ -196,7 +198,10 @@ struct Driver {
                       : r == nlopt::FTOL_REACHED  ? "value tolerance"
                                                   : "nlopt result " + std::to_string(static_cast<int>(r));
       } catch (const nlopt::forced_stop&) {
-        report.stop = cancelled() ? "interrupted" : budget <= 0 ? "evaluation budget" : std::string(kTimeBudget) + " (" + guard + ")";
+        report.stop = cancelled()                   ? "interrupted"
+                      : budget <= 0                 ? "evaluation budget"
+                      : report.work >= work_budget ? "work budget"
+                                                    : std::string(kTimeBudget) + " (" + guard + ")";
         return;
       } catch (const std::exception& e) {
         report.stop = std::string("nlopt: ") + e.what();
@@ -231,6 +236,8 @@ Stage2Score scoreOutcomes(const std::vector<ScenarioOutcome>& outcomes, const Ca
       value = o.horizon + window * (1.0 + std::log10(1.0 + error / run.tolerance));
     }
     score.converged = score.converged && o.converged;
+    const double n = static_cast<double>(o.scenario.q0.size());
+    score.work += static_cast<double>(o.steps) * n * n;
     worst = std::max(worst, value);
     excess = std::max(excess, o.limit_excess);
   }
@@ -285,7 +292,8 @@ Stage2Score scoreCandidate(const TuningCases& cases, const Candidate& candidate,
 }
 
 nlohmann::json Stage2Driver::toJson() const {
-  return {{"algorithm", algorithm}, {"evaluations", evaluations}, {"best", best}, {"stop", stop}, {"seconds", seconds}};
+  return {{"algorithm", algorithm}, {"evaluations", evaluations}, {"work", work}, {"best", best}, {"stop", stop},
+          {"seconds", seconds}};
 }
 
 nlohmann::json Stage2Result::toJson() const {
@@ -303,6 +311,7 @@ nlohmann::json Stage2Result::toJson() const {
                       {"scanned", scanned},
                       {"global_used", global_used},
                       {"evaluations", evaluations},
+                      {"work", work},
                       {"seconds", seconds}};
   j["drivers"] = nlohmann::json::array();
   for (const auto& d : drivers) j["drivers"].push_back(d.toJson());
@@ -370,6 +379,7 @@ ScanGrid scanGrid(const Candidate& start, const Encoding& encoding, const Stage2
 
 // The scanned candidates with their scores, in scan order.
 struct ScanResult {
+  double work = 0.0;  // integrator steps × N² of the rows run
   std::vector<Candidate> grid;
   std::vector<std::size_t> family_of;  // which gain set each scanned candidate varies
   std::vector<Stage2Score> scores;
@@ -386,6 +396,7 @@ ScanResult runScan(const TuningCases& cases, const ScanGrid& g,
                    const Stage2Options& options, double horizon, const CaseRunner& runner) {
   ScanResult scan;
   const double scan_cpu_deadline = processCpuSeconds() + options.scan_cpu_share * options.max_cpu_seconds;
+  const double scan_work = options.scan_cpu_share * options.work_budget;
   RunSettings scan_run = options.run;
   bool complete = true;
   for (std::size_t r = 0; r < g.rows.size() && complete; ++r) {
@@ -398,11 +409,14 @@ ScanResult runScan(const TuningCases& cases, const ScanGrid& g,
     const std::vector<Stage2Score> scores =
         scoreCandidates(cases, g.rows[r], scan_run, horizon, runner, r == 0 ? kInf : scan_cpu_deadline);
     for (std::size_t k = 0; k < scores.size() && (complete = scores[k].complete); ++k) {
+      scan.work += scores[k].work;
       scan.scores.push_back(scores[k]);
       scan.grid.push_back(g.rows[r][k]);
       scan.family_of.push_back(g.row_families[r][k]);
     }
-    complete = complete && processCpuSeconds() <= scan_cpu_deadline && !(options.run.cancel && options.run.cancel->load());
+    // Rows are whole batches, so the work budget ends the scan at the same row on every machine.
+    complete = complete && scan.work < scan_work && processCpuSeconds() <= scan_cpu_deadline &&
+               !(options.run.cancel && options.run.cancel->load());
   }
   return scan;
 }
@@ -495,6 +509,9 @@ Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidat
   };
   Driver a = make("A: subplex", starts_a.front());
   Driver b = make(result.global_used ? "B: crs2+subplex" : "B: subplex", result.global_used ? first : starts_b.front());
+  const double left = std::max(0.0, options.work_budget - scan.work);
+  a.work_budget = options.global ? 0.5 * left : left;
+  b.work_budget = 0.5 * left;
   // Breadth before depth: a Subplex search gets within ~1 % of where it ends in its first ~100
   // evaluations and spends the rest polishing, so each basin gets a third of the budget and what
   // is left polishes the best point found.
@@ -538,7 +555,8 @@ Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidat
   result.drivers.push_back(a.report);
   if (options.global) result.drivers.push_back(b.report);
   result.evaluations = result.scanned;
-  for (const auto& d : result.drivers) result.evaluations += d.evaluations;
+  result.work = scan.work;
+  for (const auto& d : result.drivers) result.evaluations += d.evaluations, result.work += d.work;
   result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return result;
 }

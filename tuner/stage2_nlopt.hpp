@@ -43,6 +43,11 @@ struct Stage2Options {
   /// the same point as an idle one (≈ half of it in wall time on 2 free cores).
   double max_cpu_seconds = 64.0;
   double max_seconds = 180.0;          ///< wall-time guard (a last resort on a starved machine)
+  /// The stage's work budget: integrator steps × N², summed over every simulated run (the scan's
+  /// rows and both drivers). Unlike the time guards it is the same on every machine and thread
+  /// count, so the search ends at the same point: the scan may take scan_cpu_share of it, each
+  /// driver half of what the scan left (all of it without driver B). Infinite: none.
+  double work_budget = std::numeric_limits<double>::infinity();
   bool global = true;                  ///< run driver B beside A
   double predicted_time = 10.0;        ///< stage 1's prediction [s]: sets the scan's horizon
   /// Gain sets the scan covers beside stage 1's point, each over the same T × S grid (the tuner
@@ -66,11 +71,13 @@ struct Stage2Score {
   bool complete = true;                ///< every scenario was run (scoreCandidates' CPU deadline)
   std::optional<double> worst_time;    ///< when converged
   double horizon = 0.0;
+  double work = 0.0;                   ///< integrator steps × N² over the candidate's runs
 };
 
 struct Stage2Driver {
   std::string algorithm;
   long evaluations = 0;
+  double work = 0.0;                   ///< integrator steps × N² of its runs
   double best = 0.0;
   std::string stop;
   double seconds = 0.0;
@@ -86,6 +93,7 @@ struct Stage2Result {
   bool global_used = false;            ///< driver B ran the global method
   std::vector<Stage2Driver> drivers;
   long evaluations = 0;                ///< simulated candidates, all drivers and the ramp scan
+  double work = 0.0;                   ///< integrator steps × N², every run of the stage
   double seconds = 0.0;
   nlohmann::json toJson() const;
 };

@@ -1,8 +1,9 @@
 // The search's time guards, as `tune --time-budget` and Python's `time_budget=` set them: stage 2's
 // CPU-time guard is the budget; stage 1's Ipopt guard and stage 2's wall-time guard follow in the
-// defaults' proportions (3 s and 180 s to 56 s), so that a slower machine or build given a larger
-// budget stops on the evaluation and iteration limits, and finds the same gains as a fast one with
-// the default (under ASan, with other jobs on the cores, stage 2 passed 180 s of wall time).
+// defaults' proportions (6 s and 288 s to 90 s), so that a slower machine or build given a larger
+// budget stops on the evaluation, work and iteration limits, and finds the same gains as a fast one
+// with the default (under ASan, with other jobs on the cores, stage 2 passed 180 s of wall time).
+// The work budget (TuneOptions::stage2_work) is not a time: it is the same on every machine.
 #pragma once
 
 #include "tuner/tuner.hpp"

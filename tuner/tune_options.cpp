@@ -28,6 +28,9 @@ std::optional<OptionProblem> TuneOptions::problem() const {
   if (stage2_evaluations < 1) return OptionProblem{"stage2_evaluations", "evaluations", "must be at least 1"};
   if (!(stage2_cpu_seconds > 0)) return OptionProblem{"stage2_cpu_seconds", "time-budget", "must be positive"};
   if (!(stage2_wall_seconds > 0)) return OptionProblem{"stage2_wall_seconds", "time-budget", "must be positive"};
+  if (!(stage2_work > 0)) return OptionProblem{"stage2_work", "work-budget", "must be positive"};
+  if (adversarial.rounds < 0) return OptionProblem{"adversarial.rounds", "rounds", "must be non-negative"};
+  if (adversarial.probe_pairs < 1) return OptionProblem{"adversarial.probe_pairs", "probe-pairs", "must be at least 1"};
   if (!(max_horizon > 0)) return OptionProblem{"max_horizon", "max-horizon", "must be positive"};
   if (auto p = alpha_options.problem()) return p;
   return std::nullopt;

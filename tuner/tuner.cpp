@@ -241,6 +241,7 @@ Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const Sear
   s2.scan_ramps = options.scan_ramps;
   s2.max_cpu_seconds = options.stage2_cpu_seconds;
   s2.max_seconds = options.stage2_wall_seconds;
+  s2.work_budget = options.stage2_work;
   s2.global = options.global;
   s2.predicted_time = result.stage1->found ? result.stage1->predicted_time : kUnpredictedTime;
   // A candidate that needs far more steps than a sensible one is stiff or running away. Sensible
@@ -323,10 +324,12 @@ void refineRobust(const std::vector<Scenario>& scenarios, const TuneOptions& opt
   s2.scan_periods = kRefineScanPeriods;
   s2.scan_ramps = kRefineScanRamps;
   s2.max_cpu_seconds = kRefineCpuShare * options.stage2_cpu_seconds;
+  s2.work_budget = kRefineCpuShare * options.stage2_work;
   s2.predicted_time = std::isfinite(worst) ? worst : s2.predicted_time;
   const Stage2Result first_pass = *result.stage2;
   result.stage2 = runStage2(cases, first_pass.best, s2, runner);
   result.stage2->evaluations += first_pass.evaluations;
+  result.stage2->work += first_pass.work;
   result.stage2->seconds += first_pass.seconds;
   result.stage2->start_score = first_pass.start_score;
   result.stage2->alternative_scores = first_pass.alternative_scores;

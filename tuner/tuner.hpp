@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -37,6 +38,12 @@
 namespace ejtune {
 
 enum class TuneMode { strict, relaxed };
+
+/// The default work budget of stage 2 [integrator steps × N²]; see TuneOptions::stage2_work.
+/// 1.2e8: ≈ 3.6e6 a second of one driver here, seed arm and iiwa7 alike (N² tracks the cost of a
+/// step); the seed arm's searches end on their evaluation budgets first, the iiwa7's on this in
+/// ≈ 23 s of wall time, well inside the CPU-time guard.
+inline constexpr double kDefaultStage2Work = 1.2e8;
 std::string toString(TuneMode mode);
 
 struct TuneOptions {
@@ -61,12 +68,15 @@ struct TuneOptions {
   bool tune_ramp = true;                  ///< the ramp is a variable (else fixed at bounds.ramp.lower)
   double kp_margin = 1e-3;                ///< strict: K_P ≥ α (1 + this) and β ≤ β_max (1 − this)
   int stage1_starts = 3;
-  double stage1_seconds = 3.0;            ///< Ipopt CPU budget, all starts
+  double stage1_seconds = 6.0;            ///< Ipopt CPU guard, all starts (iiwa7: 3 runs of ≈ 2.3 s end on their iteration limit)
   long stage2_evaluations = 900;          ///< per NLopt driver
   int scan_periods = 12;                  ///< stage 2's scan: periods ...
   int scan_ramps = 7;                     ///< ... and ramps
-  double stage2_cpu_seconds = 56.0;       ///< stage 2's guard in process CPU time (≈ 28 s on 2 cores)
-  double stage2_wall_seconds = 180.0;     ///< stage 2's wall-time guard, a last resort on a starved machine
+  /// Stage 2's work budget (Stage2Options::work_budget: integrator steps × N²), the budget that
+  /// ends the search on the same point on every machine; the time budgets below are guards.
+  double stage2_work = kDefaultStage2Work;
+  double stage2_cpu_seconds = 90.0;       ///< stage 2's guard in process CPU time (iiwa7 spends ≈ 45 s of its work budget)
+  double stage2_wall_seconds = 288.0;     ///< stage 2's wall-time guard, a last resort on a starved machine
   double stage2_band = 0.9;               ///< stage 2 asks for the band stage2_band · tolerance: a margin
                                           ///< that keeps the verified time off the edge of a jump
   double stage2_max_horizon = 60.0;       ///< longest simulated horizon inside stage 2 [s]

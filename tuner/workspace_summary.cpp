@@ -104,7 +104,8 @@ nlohmann::json WorkspaceSummary::toJson() const {
 
 std::string WorkspaceSummary::briefReport() const {
   std::ostringstream s;
-  s << "workspace (" << pairs << " pairs from the " << source << ", seed " << seed << "): " << converged << "/"
+  s << "workspace (" << pairs << " pairs from " << (source == "joint domain" ? "the joint domain" : source) << ", seed "
+    << seed << "): " << converged << "/"
     << pairs << " converged, failure probability ≤ " << 100.0 * failure_bound_95 << " % (95 %); t_c median "
     << timeText(median_time) << ", p90 " << timeText(p90_time) << ", worst " << timeText(worst_time);
   return s.str();

@@ -200,6 +200,7 @@ void bindVerifyAndTune(py::module_& m) {
           if (const auto v = kw.vector(name, 2)) *range = Range{(*v)[0], (*v)[1]};
         o.stage2_evaluations = kw.count("evaluations", 1).value_or(o.stage2_evaluations);
         setTimeBudget(o, kw.number("time_budget", o.stage2_cpu_seconds));
+        o.stage2_work = kw.number("work_budget", o.stage2_work);
         o.max_horizon = kw.number("max_horizon", o.max_horizon);
         o.threads = threadsFrom(kw);
         o.global = !kw.flag("no_global", false);
@@ -243,7 +244,7 @@ void bindVerifyAndTune(py::module_& m) {
       py::arg("arm"),
       "Gains that converge fastest on a scenario set (SPEC §5). Keywords as `ejtune tune`: stiffness, mode "
       "('strict'), scenarios=FILE, random, seed, q0, qd, holdout (100), rounds (2), probe_pairs (24), dwell, torque_limit, speed_limit, trigger, tol, model, "
-      "alpha, surrogate, kp_range=(lo, hi), ..., evaluations, time_budget, max_horizon, threads, no_global; "
+      "alpha, surrogate, kp_range=(lo, hi), ..., evaluations, work_budget, time_budget, max_horizon, threads, no_global; "
       "with payload=, stiffness_tolerance= or mass_tolerance= robust tuning, and plants, tuning_plants, plant_seed, "
       "no_nominal. "
       "An infeasible strict problem is a result: feasible is False and reason says why.");

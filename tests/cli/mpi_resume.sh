@@ -15,9 +15,11 @@ mpirun_pid=""
 trap '[[ -n "$mpirun_pid" ]] && kill -KILL "$mpirun_pid" 2> /dev/null; rm -rf "$WORK"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 source "$SRC/tests/cli/lib/mpi.sh"
+# Resolution 60: at 30 a whole run took 2 s on an idle machine, and it could finish between the
+# 40th journalled point and the Ctrl-C that was meant to stop it.
 ARGS=("$SRC/arms/seed-3r.yaml" --stiffness 2100,4500,1500 --kp 200 --kd 150 --beta 0.3
       --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --duration 30 --alpha 339.44
-      --x stiffness_scale:0.2:4 --y kp_scale:0.5:4 --resolution 30 --threads 1 --quiet)
+      --x stiffness_scale:0.2:4 --y kp_scale:0.5:4 --resolution 60 --threads 1 --quiet)
 
 # The reference: one process, uninterrupted.
 "$EJTUNE" region "${ARGS[@]}" --out "$WORK/full" --json > "$WORK/full.json"

@@ -7,6 +7,7 @@ arm="$src/arms/seed-3r.yaml"
 work="$(mktemp -d "${TMPDIR:-/tmp}/tune_bad_input.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
 printf -- '- {q0: [0, 0, 0], qd: [0, 0, 0]}\n- {q0: [0, 0, 0], qd: [0, 0]}\n' > "$work/bad.yaml"
+printf -- 'q0: [[0, 1], [0, 1], [0, 1]]\nqd: [[0, 1], [2, 1], [0, 1]]\n' > "$work/box.yaml"
 
 expect_bad() {  # expect_bad WHAT-THE-MESSAGE-NAMES ARGS...
   local names="$1"; shift
@@ -36,4 +37,11 @@ expect_bad --qd --q0=0,0,0
 expect_bad "bad.yaml:2" --scenarios "$work/bad.yaml"
 expect_bad --stiffness --stiffness 1,2,0
 expect_bad --holdout --holdout -2
+expect_bad --holdout --holdout 100000
+expect_bad --rounds --rounds -1
+expect_bad --probe-pairs --probe-pairs 0
+expect_bad --dwell --dwell sometimes
+expect_bad "box.yaml:2" --workspace "$work/box.yaml"
+expect_bad "qd[1]" --workspace "$work/box.yaml"
+expect_bad --workspace --workspace "$work/missing.yaml"
 echo "tune_bad_input: ok"
