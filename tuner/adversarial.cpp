@@ -8,7 +8,8 @@ namespace ejtune {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// The polish scans 3 periods × 2 ramps around the incumbent, driver A alone (as robust tuning's).
+// The polish scans 3 periods × 2 ramps for the incumbent and stage 2's alternatives, then driver A
+// alone searches from the best.
 constexpr int kPolishScanPeriods = 3;
 constexpr int kPolishScanRamps = 2;
 
@@ -40,7 +41,8 @@ void polish(const TuningCases& cases, Stage2Result& stage2, Stage2Options s2, co
             double probe_time, const CaseRunner& runner) {
   s2.evaluations = std::max(1L, std::lround(options.refine_share * static_cast<double>(s2.evaluations)));
   s2.global = false;
-  s2.alternatives.clear();
+  // The alternatives stay in the scan (the tuner's textbook loop): on a grown set it can beat a
+  // polish that starts from the incumbent (iiwa7, strict: 1.40 s against 2.50 s on a hard pair).
   s2.scan_periods = kPolishScanPeriods;
   s2.scan_ramps = kPolishScanRamps;
   s2.max_cpu_seconds = options.refine_cpu_share * s2.max_cpu_seconds;

@@ -14,7 +14,7 @@
 #     T = 1 s, ramp 0.5 s) on the same scenarios: stage 2 scans that loop, so it can lose to it
 #     only by what its band margin and integrator tolerance move (2 % here).
 # The bench/reference SciPy simulator is planar-only, hence the tighter re-simulation.
-# Stage 2's CPU budget is cut (--time-budget) to keep the test short. Everything here runs with
+# Stage 2's work budget is cut (--work-budget, a quarter) to keep the test short and its result the same on every machine. Everything here runs with
 # --no-limits: this is the unconstrained tuner; tune_iiwa_limits.sh checks it within the arm's
 # published limits, against the MuJoCo reference.
 set -euo pipefail
@@ -22,7 +22,7 @@ ejtune="$1"; src="$2"
 arm="$src/arms/iiwa7.yaml"
 work="$(mktemp -d "${TMPDIR:-/tmp}/tune_iiwa.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
-common=(--random 3 --seed 5 --holdout 2 --time-budget 12 --quiet --no-limits)
+common=(--random 3 --seed 5 --holdout 2 --work-budget 3e7 --quiet --no-limits)
 
 "$ejtune" alpha "$arm" --json > "$work/alpha.json" 2> /dev/null
 

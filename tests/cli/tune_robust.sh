@@ -6,7 +6,9 @@
 #   - (a)–(d) recomputed here from the gains with the softest springs 0.85 K;
 #   - the gains re-simulated in the independent SciPy reference on plants this script draws
 #     itself (its own generator and seed; the payload merged into link 3 by the parallel-axis
-#     rule, the springs scaled), the two corners among them: every one converges, t_c ≤ 15 s;
+#     rule, the springs scaled), the two corners among them, on the seed move and on a random move
+#     of its own: every one converges, no later than ejtune's worst case over its plants and the
+#     workspace (tuning, rounds' and 100 held-out pairs);
 #   - the nominal optimum reported beside it fails on the heavy, soft corner (ejtune's plant
 #     verification) and is faster on the nominal plant: robustness has a cost, and it is reported.
 # Usage: tune_robust.sh EJTUNE SOURCE_DIR
@@ -17,8 +19,8 @@ work="$(mktemp -d "${TMPDIR:-/tmp}/tune_robust.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
 K=2100,4500,1500
 
-# The search stops at its evaluation and iteration limits, or at its CPU-time guard (--time-budget:
-# 56 s for stage 2, 3 s for stage 1's Ipopt runs) if that comes first. A sanitizer build runs
+# The search stops at its evaluation, work and iteration limits, or at its CPU-time guard
+# (--time-budget: 90 s for stage 2, 6 s for stage 1's Ipopt runs) if that comes first. A sanitizer build runs
 # several times slower: there the guard is raised so that the limits end the search, as they do in
 # the Release build, and the gains are the same (under ASan the default guard gave slower gains:
 # SciPy's worst t_c 15.9 s; raising stage 2's guard alone, no convergence within 15 s on the corner).
@@ -72,20 +74,29 @@ rng = random.Random(20261216)
 plants = [(3.0, [0.85] * 3), (0.0, [1.15] * 3)]
 plants += [(rng.uniform(0, 3), [rng.uniform(0.85, 1.15) for _ in range(3)]) for _ in range(4)]
 
+# The gains are tuned for the worst case over the workspace × the plants (SPEC §5): each run must
+# converge no later than ejtune's own worst case over its 8 verification plants and every scenario
+# (the seed move, the workspace rounds' pairs, 100 held-out pairs), with 5 % for the integrators.
+bound = 1.05 * r["worst_time"] + 0.1
+window = max(2 * g["period"], 2.0)
+rng_pairs = np.random.default_rng(20261222)
+moves = [(plants[k], SEED_Q0, SEED_QD) for k in range(len(plants))]
+moves += [(plants[k], rng_pairs.uniform(-np.pi, np.pi, 3).tolist(), rng_pairs.uniform(-np.pi, np.pi, 3).tolist())
+          for k in (0, 1)]  # a random move of this script's own on each corner
+
 def run(k):
-    mp, s = plants[k]
-    window = max(2 * g["period"], 2.0)
+    (mp, s), q0, qd = moves[k]
     return seed_plant(src, work, f"plant{k}", mp, s).run(g["kp"], g["kd"], g["beta"], g["period"], g["ramp"],
-                                                         SEED_Q0, SEED_QD, 15.0 + 2 * window + 2)
+                                                         q0, qd, bound + 2 * window + 2)
 
 with concurrent.futures.ThreadPoolExecutor(2) as pool:
-    results = list(pool.map(run, range(len(plants))))
-for (mp, s), res in zip(plants, results):
-    assert res["converged"] and res["convergence_time"] <= 15.0, (mp, s, res.get("convergence_time"))
+    results = list(pool.map(run, range(len(moves))))
+for ((mp, s), q0, qd), res in zip(moves, results):
+    assert res["converged"] and res["convergence_time"] <= bound, (mp, s, q0, qd, res.get("convergence_time"), bound)
 worst = max(res["convergence_time"] for res in results)
-for (mp, s), res in zip(plants, results):
+for ((mp, s), q0, qd), res in zip(moves, results):
     print(f"  plant payload {mp:.3f} kg, stiffness scales {[round(x, 3) for x in s]}: t_c {res['convergence_time']:.3f} s", file=sys.stderr)
-print(f"tune_robust: α {j['alpha']:.4f} (closed form {alpha_3kg:.4f}); SciPy on {len(plants)} plants drawn here: "
+print(f"tune_robust: α {j['alpha']:.4f} (closed form {alpha_3kg:.4f}); SciPy on {len(plants)} plants and {len(moves)} moves drawn here: "
       f"all converge, worst t_c {worst:.2f} s; ejtune over its 8 plants {r['worst_time']:.2f} s; nominal optimum "
       f"{n['nominal_plant_worst_time']:.2f} s on the nominal plant vs robust {r['nominal_plant_worst_time']:.2f} s, "
       f"not converging on the corner; tune {j['seconds']:.1f} s")
