@@ -96,6 +96,9 @@ function(ejtune_layer name dir)
   endif()
   target_include_directories(${name} ${scope}
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ejtune>)
+  # The headers are C++20 (operator<=> and friends): consumers get the standard with the target,
+  # not from a CMAKE_CXX_STANDARD of their own (issue 23: the default language broke them).
+  target_compile_features(${name} ${scope} cxx_std_20)
 endfunction()
 
 # PUBLIC for a static layer, INTERFACE for a header-only one.

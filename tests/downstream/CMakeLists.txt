@@ -1,9 +1,9 @@
 # A downstream project of an installed ejtune: only find_package and the installed headers
-# (tests/install/package.sh builds it against an empty prefix after `cmake --install`).
+# (tests/install/package.sh builds it against an empty prefix after `cmake --install`), with the
+# compiler's default language: the target must bring C++20 along.
 cmake_minimum_required(VERSION 3.22)
 project(ejtune_downstream LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No CMAKE_CXX_STANDARD here, as a user would write it: ejtune::ejtune carries C++20 itself.
 
 find_package(ejtune 0.1 CONFIG REQUIRED)
 
