@@ -18,6 +18,8 @@ file(GLOB script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${script_tests})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:ejtune> ${CMAKE_SOURCE_DIR})
+  # A script that cannot run here (no mpirun, a build without MPI) exits 77: skipped, not passed.
+  set_tests_properties(cli.${name} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
 # A sanitizer build (scripts/sanitize.sh): Python itself is not instrumented, so the sanitizers'

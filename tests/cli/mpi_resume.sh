@@ -81,7 +81,8 @@ for key in ("theory", "static", "simulated"):
     assert resumed[key]["area"] == full[key]["area"], key
 assert resumed["overlap"] == full["overlap"]
 PYEOF
-  same_json "$WORK/full/region.json" "$dir/region.json" > /dev/null 2>&1 || true  # simulations.reused differs
+  # Everything but the simulation counts (reused and run differ by design, checked above).
+  same_json "$WORK/full/region.json" "$dir/region.json" simulations || fail "resumed $dir: region.json differs"
 }
 
 # A journal that only rank 0 reads is refused there: every rank ends with exit 2, no rank hangs.

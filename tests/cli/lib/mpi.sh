@@ -4,11 +4,11 @@
 # Expects EJTUNE and WORK set; defines MPIRUN (an array), same_json FILE FILE.
 if ! command -v mpirun > /dev/null; then
   echo "SKIP: mpirun not found (scripts/install-deps.sh installs openmpi-bin)"
-  exit 0
+  exit 77  # CTest's SKIP_RETURN_CODE (tests/CMakeLists.txt): shown as skipped, not passed
 fi
 if grep -q "^EJTUNE_MPI:BOOL=OFF" "$(dirname "$EJTUNE")/CMakeCache.txt" 2> /dev/null; then
   echo "SKIP: this build was configured with -DEJTUNE_MPI=OFF"
-  exit 0
+  exit 77
 fi
 if [[ ! -e "$(dirname "$EJTUNE")/libejtune_mpi.so" ]]; then
   echo "FAIL: $(dirname "$EJTUNE")/libejtune_mpi.so is missing in a build with MPI (rebuild: ninja -C $(dirname "$EJTUNE"))"
@@ -22,11 +22,12 @@ fi
 # --oversubscribe: more ranks than cores; the TMPDIR for OpenMPI's session files stays short.
 MPIRUN=(mpirun --oversubscribe --mca btl self,vader)
 
-# The two JSON files are equal apart from timings, the rank count and the report's path.
+# The two JSON files are equal apart from timings, the rank count and the report's path (and the
+# keys of a third argument, comma-separated: what a run differs in by design).
 same_json() {
-  /usr/bin/python3 - "$1" "$2" <<'PYEOF'
+  /usr/bin/python3 - "$1" "$2" "${3:-}" <<'PYEOF'
 import json, sys
-timing = {"seconds", "simulation_seconds", "ranks", "report"}
+timing = {"seconds", "simulation_seconds", "ranks", "report"} | set(filter(None, sys.argv[3].split(",")))
 def strip(x):
     if isinstance(x, dict):
         return {k: strip(v) for k, v in x.items() if k not in timing}
