@@ -138,9 +138,9 @@ int run(const TuneFlags& f) {
   options.robust.plant_seed = f.plant_seed;
   options.robust.compare_nominal = !f.no_nominal;
 
-  const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm);
   // The held-out workspace sample: seed + 1, over the --workspace box or the joint domain.
   const WorkspaceBox box = resolveWorkspace(f.scenario, arm);
+  const std::vector<Scenario> scenarios = resolveScenarioFlags(f.scenario, arm, box);
   options.workspace = box;
   options.held_out_seed = f.scenario.seed + 1;
   std::vector<Scenario> held_out = workspaceSample(box, f.holdout, options.held_out_seed, "held-out:random");

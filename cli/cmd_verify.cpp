@@ -48,7 +48,8 @@ int run(const VerifyFlags& f) {
   ScenarioFlags scenario_flags = f.scenario;
   if (!f.scenario.workspace.empty() && !scenario_flags.random && f.scenario.file.empty())
     scenario_flags.random = kDefaultHeldOutPairs;
-  const std::vector<Scenario> scenarios = resolveScenarioFlags(scenario_flags, arm);
+  const WorkspaceBox box = resolveWorkspace(f.scenario, arm);
+  const std::vector<Scenario> scenarios = resolveScenarioFlags(scenario_flags, arm, box);
   const bool sample = scenario_flags.random.has_value();
 
   VerificationOptions options;
@@ -78,7 +79,7 @@ int run(const VerifyFlags& f) {
     std::vector<ScenarioOutcome> drawn;
     for (const ScenarioOutcome& o : result.outcomes)
       if (o.scenario.origin != "given") drawn.push_back(o);
-    workspace = summarizeWorkspace(drawn, f.scenario.seed, resolveWorkspace(f.scenario, arm).source);
+    workspace = summarizeWorkspace(drawn, f.scenario.seed, box.source);
     json["workspace"] = workspace->toJson();
   }
   if (plants) json["plants"] = plants->toJson();

@@ -294,12 +294,12 @@ void addScenarioFlags(CLI::App* sub, ScenarioFlags& flags, const std::string& se
   sub->add_option("--qd", flags.qd, qd_help);
 }
 
-std::vector<Scenario> resolveScenarioFlags(const ScenarioFlags& flags, const Arm& arm) {
+std::vector<Scenario> resolveScenarioFlags(const ScenarioFlags& flags, const Arm& arm, const WorkspaceBox& box) {
   ScenarioRequest request;
   request.file = flags.file;
   request.random = flags.random;
   request.seed = flags.seed;
-  if (!flags.workspace.empty()) request.box = readWorkspaceFile(flags.workspace, arm);
+  request.box = box;
   const int n = arm.dof();
   if (!flags.q0.empty()) request.q0 = parseVectorFlag(flags.q0, n, "--q0");
   if (!flags.qd.empty()) request.qd = parseVectorFlag(flags.qd, n, "--qd");

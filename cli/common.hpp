@@ -124,9 +124,10 @@ struct ScenarioFlags {
 /// The help of --seed, --q0 and --qd says what the set is for in that subcommand.
 void addScenarioFlags(CLI::App* sub, ScenarioFlags& flags, const std::string& seed_help, const std::string& q0_help,
                       const std::string& qd_help);
-/// The set the flags name (resolveScenarios: a bad file or pair is an InputError).
-std::vector<Scenario> resolveScenarioFlags(const ScenarioFlags& flags, const Arm& arm);
 /// The workspace box of the flags: the --workspace file's, else the joint domain.
 WorkspaceBox resolveWorkspace(const ScenarioFlags& flags, const Arm& arm);
+/// The set the flags name, random pairs drawn from `box` (resolveWorkspace; resolveScenarios: a
+/// bad file or pair is an InputError).
+std::vector<Scenario> resolveScenarioFlags(const ScenarioFlags& flags, const Arm& arm, const WorkspaceBox& box);
 
 }  // namespace ejtune::cli

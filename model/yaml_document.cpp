@@ -2,11 +2,13 @@
 
 #include <yaml-cpp/eventhandler.h>
 
+#include <cmath>
 #include <set>
 #include <sstream>
 #include <utility>
 #include <vector>
 
+#include "model/expression.hpp"
 #include "model/input_error.hpp"
 
 namespace ejtune {
@@ -87,6 +89,19 @@ YAML::Node loadYamlDocument(const std::string& text, const std::string& path, co
                      "a second YAML document ('---' and what follows): a " + kind + " is one document");
   rejectRepeatedKeys(root, path);
   return root;
+}
+
+double readFiniteNumber(const YAML::Node& node, const std::string& path, const std::string& field) {
+  const int line = node.Mark().line + 1;
+  if (!node.IsScalar()) throw InputError(path, line, field, "must be a number");
+  double v = 0.0;
+  try {
+    v = evaluateExpression(node.Scalar());
+  } catch (const std::exception& e) {
+    throw InputError(path, line, field, std::string("must be a number: ") + e.what());
+  }
+  if (!std::isfinite(v)) throw InputError(path, line, field, "must be finite");
+  return v;
 }
 
 }  // namespace ejtune

@@ -19,4 +19,8 @@ inline constexpr long kMaxYamlNodes = 2'000'000;
 /// document, a repeated key, or more than kMaxYamlNodes nodes.
 YAML::Node loadYamlDocument(const std::string& text, const std::string& path, const std::string& kind);
 
+/// A number of an input file: a scalar holding a number or a `pi` expression ("pi/4"), finite.
+/// Throws InputError(path, its line, field, "must be a number: ..." or "must be finite").
+double readFiniteNumber(const YAML::Node& node, const std::string& path, const std::string& field);
+
 }  // namespace ejtune

@@ -48,16 +48,7 @@ void polish(const TuningCases& cases, Stage2Result& stage2, Stage2Options s2, co
   s2.max_cpu_seconds = options.refine_cpu_share * s2.max_cpu_seconds;
   s2.work_budget = options.refine_cpu_share * s2.work_budget;
   if (std::isfinite(probe_time)) s2.predicted_time = probe_time;
-  const Stage2Result before = stage2;
-  stage2 = runStage2(cases, before.best, s2, runner);
-  stage2.evaluations += before.evaluations;
-  stage2.work += before.work;
-  stage2.seconds += before.seconds;
-  stage2.start_score = before.start_score;
-  stage2.alternative_scores = before.alternative_scores;
-  std::vector<Stage2Driver> drivers = before.drivers;
-  for (Stage2Driver d : stage2.drivers) d.algorithm = "workspace " + d.algorithm, drivers.push_back(d);
-  stage2.drivers = drivers;
+  stage2 = continueStage2(cases, stage2, s2, "workspace ", runner);
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <fstream>
 
-#include "model/expression.hpp"
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
 #include "model/output_file.hpp"
@@ -21,16 +20,7 @@ Eigen::VectorXd readVector(const YAML::Node& node, const std::string& path, cons
   if (!node.IsSequence() || static_cast<int>(node.size()) != n)
     throw InputError(path, line, field, "must be a list of " + std::to_string(n) + " numbers");
   Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) {
-    try {
-      v[i] = evaluateExpression(node[i].Scalar());
-    } catch (const std::exception& e) {
-      throw InputError(path, node[i].Mark().line + 1, field + "[" + std::to_string(i) + "]",
-                       std::string("must be a number: ") + e.what());
-    }
-    if (!std::isfinite(v[i]))
-      throw InputError(path, node[i].Mark().line + 1, field + "[" + std::to_string(i) + "]", "must be finite");
-  }
+  for (int i = 0; i < n; ++i) v[i] = readFiniteNumber(node[i], path, field + "[" + std::to_string(i) + "]");
   return v;
 }
 

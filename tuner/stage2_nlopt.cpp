@@ -561,4 +561,18 @@ Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidat
   return result;
 }
 
+Stage2Result continueStage2(const TuningCases& cases, const Stage2Result& before, const Stage2Options& options,
+                            const std::string& label, const CaseRunner& runner) {
+  Stage2Result after = runStage2(cases, before.best, options, runner);
+  after.evaluations += before.evaluations;
+  after.work += before.work;
+  after.seconds += before.seconds;
+  after.start_score = before.start_score;
+  after.alternative_scores = before.alternative_scores;
+  std::vector<Stage2Driver> drivers = before.drivers;
+  for (Stage2Driver d : after.drivers) d.algorithm = label + d.algorithm, drivers.push_back(d);
+  after.drivers = drivers;
+  return after;
+}
+
 }  // namespace ejtune

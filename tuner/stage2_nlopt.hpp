@@ -112,4 +112,10 @@ Stage2Score scoreCandidate(const TuningCases& cases, const Candidate& candidate,
 Stage2Result runStage2(const TuningCases& cases, const Candidate& start, const Stage2Options& options,
                        const CaseRunner& runner);
 
+/// Stage 2 again from `before`'s best on (grown) cases, as the cutting-plane rounds run it; the
+/// result accumulates `before`'s evaluations, work and time, keeps its start and alternative
+/// scores, and lists its drivers followed by the new ones, named `label` + their algorithm.
+Stage2Result continueStage2(const TuningCases& cases, const Stage2Result& before, const Stage2Options& options,
+                            const std::string& label, const CaseRunner& runner);
+
 }  // namespace ejtune

@@ -326,18 +326,30 @@ void refineRobust(const std::vector<Scenario>& scenarios, const TuneOptions& opt
   s2.max_cpu_seconds = kRefineCpuShare * options.stage2_cpu_seconds;
   s2.work_budget = kRefineCpuShare * options.stage2_work;
   s2.predicted_time = std::isfinite(worst) ? worst : s2.predicted_time;
-  const Stage2Result first_pass = *result.stage2;
-  result.stage2 = runStage2(cases, first_pass.best, s2, runner);
-  result.stage2->evaluations += first_pass.evaluations;
-  result.stage2->work += first_pass.work;
-  result.stage2->seconds += first_pass.seconds;
-  result.stage2->start_score = first_pass.start_score;
-  result.stage2->alternative_scores = first_pass.alternative_scores;
-  std::vector<Stage2Driver> drivers = first_pass.drivers;
-  for (Stage2Driver d : result.stage2->drivers) d.algorithm = "refine " + d.algorithm, drivers.push_back(d);
-  result.stage2->drivers = drivers;
+  result.stage2 = continueStage2(cases, *result.stage2, s2, "refine ", runner);
   say("robust refinement on " + std::to_string(cases.plants.size()) + " plants: worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged"));
+}
+
+// Step 4: stage 2 from stage 1's point (the starts stretched to the limits first), the robust
+// cutting-plane round over plants (an uncertain arm), then the workspace rounds over pairs; the
+// grown tuning set lands in result.tuning_scenarios.
+void searchStep(const Arm& arm, const TunePlantList& list, const Candidate& start, const SearchBounds& bounds,
+                const WorkspaceBox& box, const DwellBound& dwell, TuningCases& cases, const TuneOptions& options,
+                TuneResult& result, const CaseRunner& runner, const Say& say) {
+  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+  const bool impose = options.mode == TuneMode::strict && options.settle_dwell;
+  Stage2Options s2 = stage2Options(arm, cases, bounds, options, result, impose ? &dwell : nullptr, say);
+  if (options.limits.any()) stretchStarts(cases, bounds, start, s2, runner, say);
+  const std::vector<Scenario> given = cases.scenarios;
+  result.stage2 = runStage2(cases, start, s2, runner);
+  if (!arm.uncertainty.empty() && !cancelled()) refineRobust(given, options, s2, list.probe, cases, result, runner, say);
+  if (!cancelled() && options.adversarial.rounds > 0) {
+    AdversarialOptions a = options.adversarial;
+    a.box = box;
+    result.adversarial = adversarialRounds(cases, *result.stage2, s2, a, runner, say);
+  }
+  result.tuning_scenarios = cases.scenarios;
 }
 
 // Step 5: β, γ from the best loop — the smallest β for which (b) holds, the best γ for K — and
@@ -594,20 +606,10 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   result.predicted_peaks = predictedPeaks(cases, start, options.limits, "stage 1's point", say);
 
   // Strict: a timer period must let the slowest inner-loop mode settle (tuner/dwell_bound.hpp).
-  const WorkspaceBox box = options.workspace.value_or(jointDomainBox(arm));
   // The claim reports the bound in every mode; strict with --dwell settle imposes it.
+  const WorkspaceBox box = options.workspace.value_or(jointDomainBox(arm));
   const DwellBound dwell(plant, scenarios, box);
-  const bool impose = options.mode == TuneMode::strict && options.settle_dwell;
-  Stage2Options s2 = stage2Options(arm, cases, *bounds, options, result, impose ? &dwell : nullptr, say);
-  if (options.limits.any()) stretchStarts(cases, *bounds, start, s2, runner, say);
-  result.stage2 = runStage2(cases, start, s2, runner);
-  if (robust && !cancelled()) refineRobust(scenarios, options, s2, list.probe, cases, result, runner, say);
-  if (!cancelled() && options.adversarial.rounds > 0) {
-    AdversarialOptions a = options.adversarial;
-    a.box = box;
-    result.adversarial = adversarialRounds(cases, *result.stage2, s2, a, runner, say);
-  }
-  result.tuning_scenarios = cases.scenarios;
+  searchStep(arm, list, start, *bounds, box, dwell, cases, options, result, runner, say);
   const std::vector<Scenario>& tuning_set = result.tuning_scenarios;
   if (cancelled()) result.interrupted = "in stage 2 (the best candidate simulated so far is kept, unverified)";
   say("stage 2 (NLopt): worst simulated " +

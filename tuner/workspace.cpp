@@ -5,7 +5,6 @@
 #include <cmath>
 #include <random>
 
-#include "model/expression.hpp"
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
 #include "model/yaml_document.hpp"
@@ -17,19 +16,6 @@ namespace {
 // Uniform in [0, 1) from the top 53 bits: the same numbers on every platform, unlike
 // std::uniform_real_distribution, so a seed names the same pairs everywhere.
 double unitDraw(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-double readNumber(const YAML::Node& node, const std::string& path, const std::string& field) {
-  const int line = node.Mark().line + 1;
-  if (!node.IsScalar()) throw InputError(path, line, field, "must be a number");
-  double v = 0.0;
-  try {
-    v = evaluateExpression(node.Scalar());
-  } catch (const std::exception& e) {
-    throw InputError(path, line, field, std::string("must be a number: ") + e.what());
-  }
-  if (!std::isfinite(v)) throw InputError(path, line, field, "must be finite");
-  return v;
-}
 
 // One of q0 / qd: n ranges [lo, hi] with lo ≤ hi, each within the joint domain.
 void readRanges(const YAML::Node& node, const std::string& path, const std::string& key, const WorkspaceBox& domain,
@@ -45,8 +31,8 @@ void readRanges(const YAML::Node& node, const std::string& path, const std::stri
     const YAML::Node range = node[i];
     if (!range.IsSequence() || range.size() != 2)
       throw InputError(path, range.Mark().line + 1, field, "must be a range [lo, hi] in rad");
-    lower[i] = readNumber(range[0], path, field + "[0]");
-    upper[i] = readNumber(range[1], path, field + "[1]");
+    lower[i] = readFiniteNumber(range[0], path, field + "[0]");
+    upper[i] = readFiniteNumber(range[1], path, field + "[1]");
     if (lower[i] > upper[i])
       throw InputError(path, range.Mark().line + 1, field, "lo must not exceed hi");
     if (lower[i] < domain.q0_lower[i] - 1e-12 || upper[i] > domain.q0_upper[i] + 1e-12)
