@@ -545,6 +545,35 @@ void judgeRobust(const TuneOptions& options, TuneResult& result) {
                               std::to_string(p.plants.size()) + " verification plants go above an actuator limit");
 }
 
+// Steps 6–9: stage 3, the full simulator on the final tuning set and the held-out pairs; what the
+// result means; an uncertain arm's plants and the nominal optimum beside it. Ctrl-C keeps the
+// tuned gains and marks the verification incomplete.
+void verifyStep(const Arm& arm, const TunePlantList& list, const std::vector<Scenario>& held_out,
+                const WorkspaceBox& box, const DwellBound& dwell, const TuneOptions& options, TuneResult& result,
+                const CaseRunner& runner, const Say& say) {
+  auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+  const char* incomplete = "in verification (the tuned gains are kept, their verification is incomplete)";
+  const std::vector<Scenario>& tuning_set = result.tuning_scenarios;
+  VerificationOptions v;
+  v.run.tolerance = options.tolerance;
+  v.run.limits = options.limits;
+  v.run.max_horizon = options.max_horizon;
+  v.progress = options.progress;
+  v.run.cancel = options.cancel;
+  result.verification = verifyWith(runner, *list.nominal, result.gains, tuning_set, held_out, v);
+  say(result.verification->briefReport());
+  if (cancelled()) return void(result.interrupted = incomplete);
+
+  judgeVerification(options, result);
+  judgeWorkspace(options, box, dwell, result, say);
+  if (arm.uncertainty.empty()) return;
+  verifyRobust(list, tuning_set, held_out, v, result, runner, say);
+  if (cancelled()) return void(result.interrupted = incomplete);
+  judgeRobust(options, result);
+  if (options.robust.compare_nominal) compareNominal(arm, list, tuning_set, held_out, options, v, result, runner, say);
+  if (cancelled()) result.robustness->nominal.reset();  // a comparison cut short compares nothing
+}
+
 }  // namespace
 
 TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
@@ -610,7 +639,6 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   const WorkspaceBox box = options.workspace.value_or(jointDomainBox(arm));
   const DwellBound dwell(plant, scenarios, box);
   searchStep(arm, list, start, *bounds, box, dwell, cases, options, result, runner, say);
-  const std::vector<Scenario>& tuning_set = result.tuning_scenarios;
   if (cancelled()) result.interrupted = "in stage 2 (the best candidate simulated so far is kept, unverified)";
   say("stage 2 (NLopt): worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
@@ -620,28 +648,8 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   result.predicted = surrogate.predict(result.gains);
   result.tuned_peaks = predictedPeaks(cases, result.stage2->best, options.limits, "the tuned gains", say);
 
-  // Step 6: stage 3, the full simulator on the tuning and the held-out scenarios.
-  VerificationOptions v;
-  v.run.tolerance = options.tolerance;
-  v.run.limits = options.limits;
-  v.run.max_horizon = options.max_horizon;
-  v.progress = options.progress;
   if (!result.interrupted.empty()) return finish(result);
-  v.run.cancel = options.cancel;
-  result.verification = verifyWith(runner, plant, result.gains, tuning_set, held_out, v);
-  say(result.verification->briefReport());
-  const char* incomplete = "in verification (the tuned gains are kept, their verification is incomplete)";
-  if (cancelled()) return result.interrupted = incomplete, finish(result);
-
-  judgeVerification(options, result);
-  judgeWorkspace(options, box, dwell, result, say);
-  if (robust) {
-    verifyRobust(list, tuning_set, held_out, v, result, runner, say);
-    if (cancelled()) return result.interrupted = incomplete, finish(result);
-    judgeRobust(options, result);
-    if (options.robust.compare_nominal) compareNominal(arm, list, tuning_set, held_out, options, v, result, runner, say);
-    if (cancelled()) result.robustness->nominal.reset();  // a comparison cut short compares nothing
-  }
+  verifyStep(arm, list, held_out, box, dwell, options, result, runner, say);
   return finish(result);
 }
 
