@@ -18,12 +18,24 @@
 //   u(t) = (1/β) K_P (θ_ref(t) − θ) − K_D θ̇ + u_{i−1},  θ_ref from θ at the iteration start to
 //   θ_{d,i−1} along 3τ² − 2τ³ over S_i = max(S, 1.5 max_j |Δ_j| / V_j) seconds (a step if S_i = 0);
 //   at its end: u_i = (1/β) K_P (θ_{d,i−1} − θ_i) + u_{i−1},  θ_{d,i} = θ_i + (q_d − q_i).
+// Digital controller (--control-rate > 0; SPEC §2, the exact law in docs/digital_controller.md,
+// written out here from that page): at t_k = k/rate the controller reads θ̃, q̃ (true value plus
+// Gaussian noise, then rounded to the encoder resolution), estimates θ̇ as (θ̃_k − θ̃_{k−1})/Δt,
+// optionally low-passed, runs the trigger and the update above on θ̃, q̃ and that estimate (the
+// ramp evaluated at t_k), clamps the command to ±L there, and the interface applies the command of
+// sample k − d (the first one while k < d), held constant until t_{k+1}. Between samples the plant
+// sees a constant torque: the integrator lands on every sample and restarts there, with no event to
+// locate inside a step. Updates are recorded with the true q(t_k), θ(t_k); convergence is judged on
+// the true q. The noise is std::mt19937_64 with std::normal_distribution: reproducible for a seed
+// and a standard library, not the same draws as ejtune's.
 //
 // Usage: mujoco_elastic --urdf FILE --stiffness K.. --rotor-inertia B.. --kp .. --kd .. --beta b
 //          --q0 .. --qd .. --duration S [--period T] [--trigger timer|velocity|either]
 //          [--threshold thr] [--min-dwell s] [--ramp S] [--ramp-speed V..] [--torque-limit L..]
 //          [--damping D..] [--link-friction F..] [--motor-friction F..] [--gravity g] [--tol e]
 //          [--rtol r (1e-11)] [--atol a (1e-11)] [--max-step h (0.01 s)] [--max-steps N]
+//          [--control-rate HZ (0: continuous) [--delay N (1)] [--velocity-filter HZ (0: none)]
+//           [--quantization R (0: none)] [--position-noise SIGMA (0: none)] [--noise-seed S (1)]]
 //        mujoco_elastic --urdf FILE --info [--gravity g]
 //        mujoco_elastic --urdf FILE --eval "q;q;..." [--eval-qdot "v;v;..."] [--gravity g]
 // Vectors are comma separated, accept `pi` expressions (e.g. -pi/2), one value is broadcast.
@@ -31,6 +43,10 @@
 // gravity 9.81 along −z, no torque limit. Arm and gains YAML files: bench/reference/mujoco_reference.py.
 // --info: joints in MuJoCo's order, bodies after fusing, what the import set and was zeroed;
 // --eval: M(q), g(q) and c + g at the given configurations and velocities.
+// Sampled runs add "sampling": {rate, period, delay, velocity_filter, quantization, position_noise,
+// noise_seed, samples} and, per update, "estimated_speed" (‖ŵ_k‖₂, what the velocity trigger read;
+// "motor_speed" stays the true ‖θ̇‖₂). The peaks and the time saturated are those of the applied
+// (held) commands; the digital-controller flags without a rate are refused, not ignored.
 // Output: one JSON object on stdout; diagnostics on stderr. Exit 0 on a result (converged or not,
 // diverged or not), 2 on bad input, 1 on an internal error.
 #include <mujoco/mujoco.h>
@@ -41,8 +57,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
 #include <limits>
 #include <map>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -333,6 +351,14 @@ struct Options {
   double duration = kNaN, tol = 1e-3;
   double rtol = 1e-11, atol = 1e-11, max_step = 1e-2;
   long max_steps = 50000000;
+  // The digital controller (docs/digital_controller.md); rate 0: the continuous law above.
+  double rate = 0.0;                  // Hz
+  int delay = 1;                      // samples between a measurement and its torque
+  double velocity_filter = 0.0;       // Hz, first-order low-pass on the backward difference (0: none)
+  double quantization = 0.0;          // rad, encoder resolution (0: none)
+  double position_noise = 0.0;        // rad, standard deviation on θ and q (0: none)
+  unsigned long long noise_seed = 1;  // std::mt19937_64: reproducible, not ejtune's noise
+  bool sampled() const { return rate > 0.0; }
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -389,6 +415,79 @@ class Controller {
 };
 
 // ---------------------------------------------------------------------------------------------
+// The digital controller's sensors and interface (docs/digital_controller.md, steps 1, 2, 7)
+// ---------------------------------------------------------------------------------------------
+/// Step 1: what the encoders report, θ̃ = Q(θ + n): Gaussian noise first, then the rounding to the
+/// resolution r, Q(x) = r · round(x / r). Without noise no number is drawn at all.
+class Encoders {
+ public:
+  explicit Encoders(const Options& o) : o_(o), rng_(o.noise_seed) {}
+  void read(const double* x, int n, double* out) {
+    for (int j = 0; j < n; ++j) {
+      double v = x[j];
+      if (o_.position_noise > 0.0) v += o_.position_noise * normal_(rng_);
+      if (o_.quantization > 0.0) v = o_.quantization * std::round(v / o_.quantization);
+      out[j] = v;
+    }
+  }
+
+ private:
+  const Options& o_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+/// Step 2: the motor velocity as the backward difference of the measured θ̃, optionally through
+/// the first-order low-pass w_k = w_{k−1} + a (v_k − w_{k−1}), a = 1 − exp(−2π f_c Δt), w_{−1} = 0.
+class VelocityEstimator {
+ public:
+  VelocityEstimator(const Options& o, int n)
+      : dt_(1.0 / o.rate), filtered_(o.velocity_filter > 0.0),
+        a_(filtered_ ? 1.0 - std::exp(-2.0 * M_PI * o.velocity_filter * dt_) : 1.0), prev_(n), w_(n, 0.0) {}
+  /// k = 0: θ̃_{−1} = θ̃_0, so v_0 = 0 (and w_0 = 0).
+  void start(const Vec& theta, Vec& estimate) {
+    prev_ = theta;
+    next(theta, estimate);
+  }
+  void next(const Vec& theta, Vec& estimate) {
+    for (size_t j = 0; j < prev_.size(); ++j) {
+      const double v = (theta[j] - prev_[j]) / dt_;
+      w_[j] += a_ * (v - w_[j]);
+      estimate[j] = filtered_ ? w_[j] : v;  // f_c = 0: v itself, not w + (v − w) rounded
+    }
+    prev_ = theta;
+  }
+
+ private:
+  double dt_;
+  bool filtered_;
+  double a_;
+  Vec prev_, w_;
+};
+
+/// A command as issued at a sample: demanded c_k and saturated ĉ_k = clamp(c_k, −L, L).
+struct Command {
+  Vec demanded, applied;
+};
+
+/// Step 7: the torque interface, d samples late. It starts full of the first command, so the
+/// delay acts on changes only (there is no torque before the controller's first sample).
+class Pipeline {
+ public:
+  Pipeline(int delay, const Command& first) : queue_(static_cast<size_t>(delay), first) {}
+  /// Issue c_k; returns what is applied on [t_k, t_{k+1}): c_{k−d} (c_0 while k < d).
+  Command push(const Command& c) {
+    queue_.push_back(c);
+    Command out = std::move(queue_.front());
+    queue_.pop_front();
+    return out;
+  }
+
+ private:
+  std::deque<Command> queue_;
+};
+
+// ---------------------------------------------------------------------------------------------
 // The closed loop: right-hand side
 // ---------------------------------------------------------------------------------------------
 class ClosedLoop {
@@ -407,10 +506,15 @@ class ClosedLoop {
   }
 
   void derivative(double t, const double* y, double* dy) {
-    ++evaluations;
-    const double *q = y, *theta = y + n_, *qdot = y + 2 * n_, *thetadot = y + 3 * n_;
     Vec demanded(n_), applied(n_);
     torques(t, y, demanded.data(), applied.data());
+    plant(y, applied.data(), dy);
+  }
+
+  /// The elastic arm alone under the motor torque `applied` (the sampled mode holds it).
+  void plant(const double* y, const double* applied, double* dy) {
+    ++evaluations;
+    const double *q = y, *theta = y + n_, *qdot = y + 2 * n_, *thetadot = y + 3 * n_;
     arm_.evaluate(q, qdot, mass_.data(), bias_.data());
     for (int j = 0; j < n_; ++j) {
       const double spring = o_.K[j] * (q[j] - theta[j]);
@@ -514,6 +618,7 @@ double firstRoot(F&& fn) {
 // ---------------------------------------------------------------------------------------------
 struct Update {
   double time, error, ramp, motor_speed;
+  double estimated_speed = kNaN;  // ‖ŵ_k‖₂, the sampled mode's velocity estimate at the update
   Vec q, theta, u, theta_d;
 };
 
@@ -526,7 +631,7 @@ struct Result {
   double convergence_time = kNaN, convergence_time_sampled = kNaN, divergence_time = kNaN;
   std::string divergence_reason, stop_reason;
   Vec peak_demanded, peak_applied, peak_speed, peak_spring, saturated_time, peak_motor_speed;
-  long steps = 0, rejected = 0, evaluations = 0;
+  long steps = 0, rejected = 0, evaluations = 0, samples = 0;
   double min_step = kInf, max_step_taken = 0;
 };
 
@@ -534,23 +639,19 @@ class Simulation {
  public:
   Simulation(RigidArm& arm, const Options& o) : arm_(arm), o_(o), n_(arm.dof()), ctrl_(o), loop_(arm, o, ctrl_) {}
 
-  Result run() {
-    const int n = n_, dim = 4 * n;
-    Result r;
-    r.peak_demanded.assign(n, 0);
-    r.peak_applied.assign(n, 0);
-    r.peak_speed.assign(n, 0);
-    r.peak_motor_speed.assign(n, 0);
-    r.peak_spring.assign(n, 0);
-    r.saturated_time.assign(n, 0);
+  Result run() { return o_.sampled() ? runSampled() : runContinuous(); }
 
-    // At rest at q0 with θ0 = q0 + K⁻¹ g(q0).
-    Vec y(dim, 0.0), g(n);
-    arm_.gravity(o_.q0.data(), g.data());
-    for (int j = 0; j < n; ++j) {
-      y[j] = o_.q0[j];
-      y[n + j] = o_.q0[j] + g[j] / o_.K[j];
-    }
+ private:
+  /// Where ‖q − q_d‖∞ ≤ tol was entered last (NaN: outside now); `sampled`: at a step end.
+  struct Band {
+    double since = kNaN, sampled = kNaN;
+  };
+
+  /// The continuous-time law: u(t) evaluated inside the integrator, events located in the steps.
+  Result runContinuous() {
+    const int n = n_, dim = 4 * n;
+    Result r = fresh();
+    Vec y = restState();
     double t = 0.0;
     ctrl_.start(t, y.data() + n);
     auto f = [&](double tt, const double* yy, double* dd) { loop_.derivative(tt, yy, dd); };
@@ -559,8 +660,7 @@ class Simulation {
     Vec dem(n), app(n), dem1(n), app1(n), demi(n), appi(n), yi(dim);
     loop_.torques(t, y.data(), dem.data(), app.data());
     observePeaks(r, y, dem, app);
-    double err_inf = errInf(y);
-    double settled_since = err_inf <= o_.tol ? 0.0 : kNaN, settled_sampled = settled_since;
+    Band band = startBand(y);
 
     const bool timer = o_.trigger != Trigger::velocity, velocity = o_.trigger != Trigger::timer;
     double iteration_start = 0.0;
@@ -659,21 +759,7 @@ class Simulation {
         fail(r, t1, "state beyond 1e4 (rad, rad/s)");
         break;
       }
-      // The band ‖q − q_d‖∞ ≤ tol: entering it inside the step is located on the Hermite interpolant.
-      const double err_inf1 = errInf(y1);
-      if (err_inf1 > o_.tol) {
-        settled_since = settled_sampled = kNaN;
-      } else if (std::isnan(settled_since)) {
-        settled_sampled = t1;
-        const double s = firstRoot([&](double frac) {
-          double e = 0.0;
-          for (int j = 0; j < n; ++j)
-            e = std::max(e, std::abs(hermite(y[j], f0[j], y1[j], f1[j], step, frac) - o_.qd[j]));
-          return e - o_.tol;
-        });
-        settled_since = t + s * step;
-      }
-      err_inf = err_inf1;
+      trackBand(band, t, step, t1, y, f0, y1, f1);
       // Step-size control for the next step (not shortened by a landing).
       const double grow = err > 0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
       const bool shortened = lands || velocity_fired_;
@@ -688,19 +774,9 @@ class Simulation {
       const bool timer_fired = timer && std::abs(t - next_timer) <= eps;
       if (timer_fired || velocity_fired_) {
         velocity_fired_ = false;
-        Update u;
-        u.time = t;
-        u.q.assign(y.begin(), y.begin() + n);
-        u.theta.assign(y.begin() + n, y.begin() + 2 * n);
-        double e2 = 0.0;
-        for (int j = 0; j < n; ++j) e2 += (o_.qd[j] - y[j]) * (o_.qd[j] - y[j]);
-        u.error = std::sqrt(e2);
-        u.motor_speed = motorSpeed(y.data());
+        Update u = observed(t, y);
         ctrl_.update(t, y.data(), y.data() + n);
-        u.u = ctrl_.feedForward();
-        u.theta_d = ctrl_.motorReference();
-        u.ramp = ctrl_.rampLength();
-        r.updates.push_back(std::move(u));
+        record(r, std::move(u));
         iteration_start = t;
         stretch = std::max(0.0, ctrl_.rampLength() - o_.ramp);
         next_timer = timer ? t + o_.period + stretch : kInf;
@@ -710,26 +786,218 @@ class Simulation {
         observePeaks(r, y, dem, app);
       }
     }
-    r.final_time = t;
-    r.final_q.assign(y.begin(), y.begin() + n);
-    r.final_theta.assign(y.begin() + n, y.begin() + 2 * n);
-    double e2 = 0.0;
-    for (int j = 0; j < n; ++j) e2 += (o_.qd[j] - y[j]) * (o_.qd[j] - y[j]);
-    r.final_error = std::sqrt(e2);
-    // SPEC §2: in the band from t_c to the end, the horizon reaching max(2T, 2 s) past t_c
-    // (velocity trigger: the minimum dwell stands for T, as in ejtune).
-    const double window = std::max(2.0, 2.0 * (timer ? o_.period : o_.min_dwell));
-    if (!r.diverged && r.stop_reason.empty() && !std::isnan(settled_since) && t >= o_.duration - eps &&
-        o_.duration - settled_since >= window - eps) {
-      r.converged = true;
-      r.convergence_time = settled_since;
-      r.convergence_time_sampled = settled_sampled;
-    }
-    r.evaluations = loop_.evaluations;
+    finish(r, t, y, band);
     return r;
   }
 
- private:
+  /// The digital controller (docs/digital_controller.md): the law runs at the samples t_k = k/rate
+  /// on measured values; between samples the held torque is constant, so the plant is a smooth ODE
+  /// there and the integrator restarts at every sample (no event inside a step to locate).
+  Result runSampled() {
+    const int n = n_;
+    Result r = fresh();
+    Vec y = restState();
+    Encoders encoders(o_);
+    VelocityEstimator estimator(o_, n);
+    Vec q_m(n), theta_m(n), w(n);
+    measure(encoders, y, q_m, theta_m);
+    estimator.start(theta_m, w);
+    ctrl_.start(0.0, theta_m.data());  // step 3: u_0 = 0, θ_{d,0} = q_d, θ_s = θ̃_0
+    double iteration_start = 0.0, stretch = std::max(0.0, ctrl_.rampLength() - o_.ramp);
+    Command c = command(0.0, theta_m, w);
+    Pipeline pipeline(o_.delay, c);
+    Command held = pipeline.push(c);
+    observePeaks(r, y, held.demanded, held.applied);
+    Band band = startBand(y);
+    double t = 0.0, h = std::min({1e-4, o_.max_step, o_.duration, 1.0 / o_.rate});
+    const double eps = 1e-12 * std::max(1.0, o_.duration);
+    r.samples = 1;
+    for (long k = 1;; ++k, ++r.samples) {
+      // t_k = k/rate, not a sum of steps: hold() lands on it exactly.
+      if (!hold(r, band, t, y, std::min(o_.duration, static_cast<double>(k) / o_.rate), held, h) ||
+          t >= o_.duration - eps)
+        break;
+      measure(encoders, y, q_m, theta_m);
+      estimator.next(theta_m, w);
+      if (fires(t, iteration_start, stretch, w)) {  // steps 4, 5
+        Update u = observed(t, y);
+        ctrl_.update(t, q_m.data(), theta_m.data());
+        u.estimated_speed = norm(w);
+        record(r, std::move(u));
+        iteration_start = t;
+        stretch = std::max(0.0, ctrl_.rampLength() - o_.ramp);
+      }
+      held = pipeline.push(command(t, theta_m, w));
+    }
+    finish(r, t, y, band);
+    return r;
+  }
+  /// Step 1 on the true state y: q̃ and θ̃.
+  void measure(Encoders& encoders, const Vec& y, Vec& q_m, Vec& theta_m) const {
+    encoders.read(y.data(), n_, q_m.data());
+    encoders.read(y.data() + n_, n_, theta_m.data());
+  }
+  /// Step 4 at t_k (k ≥ 1): the timer and the dwell count from the end of a stretched ramp; the
+  /// 10⁻⁶ Δt slack keeps a sample that is due by the arithmetic from missing it by a rounding.
+  bool fires(double t, double iteration_start, double stretch, const Vec& w) const {
+    const double slack = 1e-6 / o_.rate;
+    const bool timer = o_.trigger != Trigger::velocity && t >= iteration_start + o_.period + stretch - slack;
+    const bool velocity = o_.trigger != Trigger::timer && t - iteration_start - stretch >= o_.min_dwell - slack &&
+                          norm(w) < o_.threshold;
+    return timer || velocity;
+  }
+  /// Step 6: the law of the continuous controller evaluated on θ̃_k and ŵ_k, then the clamp.
+  Command command(double t, const Vec& theta_m, const Vec& w) const {
+    Command c{Vec(n_), Vec(n_)};
+    ctrl_.torque(t, theta_m.data(), w.data(), c.demanded.data());
+    for (int j = 0; j < n_; ++j)
+      c.applied[j] = o_.torque_limit.empty() ? c.demanded[j]
+                                             : std::clamp(c.demanded[j], -o_.torque_limit[j], o_.torque_limit[j]);
+    return c;
+  }
+  /// Step 8: the plant from (t, y) to t_end under the held torque, adaptive Dormand–Prince landing
+  /// on t_end. Restarts: the derivative at t is computed afresh (the torque just jumped). False if
+  /// the run ended (diverged, step budget).
+  bool hold(Result& r, Band& band, double& t, Vec& y, double t_end, const Command& held, double& h) {
+    const int dim = 4 * n_;
+    auto f = [&](double, const double* yy, double* dd) { loop_.plant(yy, held.applied.data(), dd); };
+    Vec f0(dim), y1(dim), f1(dim);
+    f(t, y.data(), f0.data());
+    const double eps = 1e-12 * std::max(1.0, o_.duration);
+    while (t < t_end - eps) {
+      if (r.steps >= o_.max_steps) {
+        r.stop_reason = "step budget exhausted";
+        return false;
+      }
+      double step = std::min({h, o_.max_step, t_end - t});
+      bool lands = step >= t_end - t - eps;
+      if (!lands && t_end - t - step < 1e-3 * step) {  // do not leave a sliver before the sample
+        step = t_end - t;
+        lands = true;
+      }
+      const double err = dp_.step(f, t, y, f0, step, o_.rtol, o_.atol, y1, f1);
+      if (!(err <= 1.0)) {
+        ++r.rejected;
+        h = step * std::clamp(0.9 * std::pow(std::isfinite(err) ? err : 1e10, -0.2), 0.1, 0.9);
+        if (h < 1e-14 * std::max(1.0, t)) {
+          fail(r, t, "step size underflow");
+          return false;
+        }
+        continue;
+      }
+      const double t1 = lands ? t_end : t + step;
+      ++r.steps;
+      r.min_step = std::min(r.min_step, step);
+      r.max_step_taken = std::max(r.max_step_taken, step);
+      if (!finiteState(y1)) {
+        fail(r, t1, "non-finite state");
+        return false;
+      }
+      observePeaks(r, y1, held.demanded, held.applied);
+      accumulateSaturation(r, held.demanded, held.demanded, step);
+      if (runaway(y1)) {
+        y = y1;
+        t = t1;
+        fail(r, t1, "state beyond 1e4 (rad, rad/s)");
+        return false;
+      }
+      trackBand(band, t, step, t1, y, f0, y1, f1);
+      // Step-size control: a step cut short by the sample keeps the suggestion it had.
+      const double grow = err > 0 ? std::clamp(0.9 * std::pow(err, -0.2), 0.2, 5.0) : 5.0;
+      h = step < h ? std::max(h, step * grow) : step * grow;
+      t = t1;
+      y.swap(y1);
+      f0.swap(f1);
+    }
+    return true;
+  }
+  static double norm(const Vec& v) {
+    double s = 0.0;
+    for (double x : v) s += x * x;
+    return std::sqrt(s);
+  }
+  Result fresh() const {
+    Result r;
+    r.peak_demanded.assign(n_, 0);
+    r.peak_applied.assign(n_, 0);
+    r.peak_speed.assign(n_, 0);
+    r.peak_motor_speed.assign(n_, 0);
+    r.peak_spring.assign(n_, 0);
+    r.saturated_time.assign(n_, 0);
+    return r;
+  }
+  /// At rest at q0 with θ0 = q0 + K⁻¹ g(q0).
+  Vec restState() {
+    Vec y(4 * n_, 0.0), g(n_);
+    arm_.gravity(o_.q0.data(), g.data());
+    for (int j = 0; j < n_; ++j) {
+      y[j] = o_.q0[j];
+      y[n_ + j] = o_.q0[j] + g[j] / o_.K[j];
+    }
+    return y;
+  }
+  Band startBand(const Vec& y) const {
+    Band b;
+    if (errInf(y) <= o_.tol) b.since = b.sampled = 0.0;
+    return b;
+  }
+  /// The band ‖q − q_d‖∞ ≤ tol after the step [t, t1]: entering it inside the step is located on the
+  /// Hermite interpolant.
+  void trackBand(Band& b, double t, double step, double t1, const Vec& y, const Vec& f0, const Vec& y1,
+                 const Vec& f1) const {
+    if (errInf(y1) > o_.tol) {
+      b.since = b.sampled = kNaN;
+    } else if (std::isnan(b.since)) {
+      b.sampled = t1;
+      const double s = firstRoot([&](double frac) {
+        double e = 0.0;
+        for (int j = 0; j < n_; ++j)
+          e = std::max(e, std::abs(hermite(y[j], f0[j], y1[j], f1[j], step, frac) - o_.qd[j]));
+        return e - o_.tol;
+      });
+      b.since = t + s * step;
+    }
+  }
+  /// An update's record from the true state (taken before the controller learns).
+  Update observed(double t, const Vec& y) const {
+    Update u;
+    u.time = t;
+    u.q.assign(y.begin(), y.begin() + n_);
+    u.theta.assign(y.begin() + n_, y.begin() + 2 * n_);
+    u.error = qError(y);
+    u.motor_speed = motorSpeed(y.data());
+    return u;
+  }
+  /// ... completed with what the controller has just learned.
+  void record(Result& r, Update u) const {
+    u.u = ctrl_.feedForward();
+    u.theta_d = ctrl_.motorReference();
+    u.ramp = ctrl_.rampLength();
+    r.updates.push_back(std::move(u));
+  }
+  double qError(const Vec& y) const {
+    double e2 = 0.0;
+    for (int j = 0; j < n_; ++j) e2 += (o_.qd[j] - y[j]) * (o_.qd[j] - y[j]);
+    return std::sqrt(e2);
+  }
+  void finish(Result& r, double t, const Vec& y, const Band& band) const {
+    const double eps = 1e-12 * std::max(1.0, o_.duration);
+    r.final_time = t;
+    r.final_q.assign(y.begin(), y.begin() + n_);
+    r.final_theta.assign(y.begin() + n_, y.begin() + 2 * n_);
+    r.final_error = qError(y);
+    // SPEC §2: in the band from t_c to the end, the horizon reaching max(2T, 2 s) past t_c
+    // (velocity trigger: the minimum dwell stands for T, as in ejtune).
+    const bool timer = o_.trigger != Trigger::velocity;
+    const double window = std::max(2.0, 2.0 * (timer ? o_.period : o_.min_dwell));
+    if (!r.diverged && r.stop_reason.empty() && !std::isnan(band.since) && t >= o_.duration - eps &&
+        o_.duration - band.since >= window - eps) {
+      r.converged = true;
+      r.convergence_time = band.since;
+      r.convergence_time_sampled = band.sampled;
+    }
+    r.evaluations = loop_.evaluations;
+  }
   /// The state at fraction s of the step [t, t + h] on the cubic Hermite interpolant.
   void interpolate(const Vec& y0, const Vec& f0, const Vec& y1, const Vec& f1, double h, double s, Vec& out) const {
     for (size_t i = 0; i < y0.size(); ++i) out[i] = hermite(y0[i], f0[i], y1[i], f1[i], h, s);
@@ -790,6 +1058,7 @@ class Simulation {
   int n_;
   Controller ctrl_;
   ClosedLoop loop_;
+  DormandPrince dp_{4 * n_};
   bool velocity_fired_ = false;
 };
 
@@ -812,6 +1081,43 @@ std::string bodiesJson(const RigidArm& arm) {
 int usage(const char* why) {
   std::fprintf(stderr, "mujoco_elastic: error: %s\n(see the comment at the top of bench/reference/mujoco_elastic.cpp)\n", why);
   return 2;
+}
+
+/// A whole number in [lo, hi] (a seed, a count of samples).
+double wholeNumber(double x, double lo, double hi, const std::string& flag) {
+  if (!(x >= lo && x <= hi) || x != std::floor(x))
+    throw InputError(flag + ": must be a whole number in [" + num(lo) + ", " + num(hi) + "]");
+  return x;
+}
+
+/// The digital controller's flags (docs/digital_controller.md; domains as ejtune's arm file).
+/// Without a rate they would be ignored silently, so they are refused.
+void readSampling(const std::map<std::string, std::string>& flags, Options& o) {
+  auto has = [&](const char* k) { return flags.count(k) > 0; };
+  auto scalar = [&](const char* k) { return parseScalar(flags.at(k), std::string("--") + k); };
+  if (has("control-rate")) o.rate = scalar("control-rate");
+  if (!(o.rate >= 0.0 && o.rate <= 1e6)) throw InputError("--control-rate: must be in [0, 1e6] Hz (0: continuous)");
+  if (!o.sampled()) {
+    for (const char* k : {"delay", "velocity-filter", "quantization", "position-noise", "noise-seed"})
+      if (has(k)) throw InputError(std::string("--") + k + ": needs --control-rate > 0");
+    return;
+  }
+  if (has("delay")) o.delay = static_cast<int>(wholeNumber(scalar("delay"), 0, 1000, "--delay"));
+  if (has("velocity-filter")) o.velocity_filter = scalar("velocity-filter");
+  if (has("quantization")) o.quantization = scalar("quantization");
+  if (has("position-noise")) o.position_noise = scalar("position-noise");
+  if (has("noise-seed"))
+    o.noise_seed = static_cast<unsigned long long>(wholeNumber(scalar("noise-seed"), 0, 9007199254740992.0, "--noise-seed"));
+  if (!(o.velocity_filter >= 0.0)) throw InputError("--velocity-filter: must be >= 0 Hz (0: none)");
+  if (!(o.quantization >= 0.0 && o.quantization < 1.0)) throw InputError("--quantization: must be in [0, 1) rad");
+  if (!(o.position_noise >= 0.0 && o.position_noise < 1.0)) throw InputError("--position-noise: must be in [0, 1) rad");
+}
+
+std::string samplingJson(const Options& o, const Result& r) {
+  return "{\"rate\": " + num(o.rate) + ", \"period\": " + num(1.0 / o.rate) + ", \"delay\": " +
+         std::to_string(o.delay) + ", \"velocity_filter\": " + num(o.velocity_filter) + ", \"quantization\": " +
+         num(o.quantization) + ", \"position_noise\": " + num(o.position_noise) + ", \"noise_seed\": " +
+         std::to_string(o.noise_seed) + ", \"samples\": " + std::to_string(r.samples) + "}";
 }
 
 int realMain(int argc, char** argv) {
@@ -839,7 +1145,9 @@ int realMain(int argc, char** argv) {
   static const char* known[] = {"urdf", "gravity", "stiffness", "rotor-inertia", "damping", "link-friction",
                                 "motor-friction", "kp", "kd", "beta", "q0", "qd", "trigger", "period",
                                 "threshold", "min-dwell", "ramp", "ramp-speed", "torque-limit", "duration",
-                                "tol", "rtol", "atol", "max-step", "max-steps", "eval", "eval-qdot"};
+                                "tol", "rtol", "atol", "max-step", "max-steps", "eval", "eval-qdot",
+                                "control-rate", "delay", "velocity-filter", "quantization", "position-noise",
+                                "noise-seed"};
   for (const auto& [k, v] : flags)
     if (std::find_if(std::begin(known), std::end(known), [&](const char* s) { return k == s; }) == std::end(known))
       throw InputError("unknown flag --" + k);
@@ -914,6 +1222,7 @@ int realMain(int argc, char** argv) {
   if (has("atol")) o.atol = scalar("atol");
   if (has("max-step")) o.max_step = scalar("max-step");
   if (has("max-steps")) o.max_steps = static_cast<long>(scalar("max-steps"));
+  readSampling(flags, o);
   auto positive = [](const Vec& v, const char* what) {
     for (double x : v)
       if (!(x > 0)) throw InputError(std::string(what) + ": values must be > 0");
@@ -948,7 +1257,8 @@ int realMain(int argc, char** argv) {
     const Update& u = r.updates[k];
     out += std::string(k ? ", " : "") + "{\"time\": " + num(u.time) + ", \"q\": " + arr(u.q) + ", \"theta\": " +
            arr(u.theta) + ", \"u\": " + arr(u.u) + ", \"theta_d\": " + arr(u.theta_d) + ", \"error\": " +
-           num(u.error) + ", \"ramp\": " + num(u.ramp) + ", \"motor_speed\": " + num(u.motor_speed) + "}";
+           num(u.error) + ", \"ramp\": " + num(u.ramp) + ", \"motor_speed\": " + num(u.motor_speed) +
+           (o.sampled() ? ", \"estimated_speed\": " + num(u.estimated_speed) : std::string()) + "}";
   }
   out += "], \"final\": {\"time\": " + num(r.final_time) + ", \"q\": " + arr(r.final_q) + ", \"theta\": " +
          arr(r.final_theta) + ", \"error\": " + num(r.final_error) + "}";
@@ -966,6 +1276,7 @@ int realMain(int argc, char** argv) {
   out += ", \"peak_spring_torque\": " + arr(r.peak_spring);
   out += ", \"saturated_time\": " + arr(r.saturated_time);
   out += ", \"torque_limit\": " + (o.torque_limit.empty() ? std::string("null") : arr(o.torque_limit));
+  if (o.sampled()) out += ", \"sampling\": " + samplingJson(o, r);
   out += ", \"integrator\": {\"method\": \"dopri5\", \"rtol\": " + num(o.rtol) + ", \"atol\": " + num(o.atol) +
          ", \"max_step\": " + num(o.max_step) + ", \"steps\": " + std::to_string(r.steps) + ", \"rejected\": " +
          std::to_string(r.rejected) + ", \"evaluations\": " + std::to_string(r.evaluations) + ", \"min_step\": " +

@@ -15,6 +15,17 @@ Flags override the gains file; limits: --torque-limit > gains `torque_limit` > a
 `joints.torque_limit` > URDF <limit effort>; --no-limits turns saturation off. The arm's speed and
 spring-torque limits (`joints.speed_limit` or URDF <limit velocity>, `joints.spring_torque_limit`)
 are reported against, not enforced (SPEC §2).
+
+The digital controller (SPEC §2, §9, docs/digital_controller.md): the arm file's optional
+`controller:` block (rate, delay, velocity_filter, position_noise, quantization; rate required in
+it) makes the run sampled; --control-rate, --delay, --velocity-filter, --position-noise,
+--quantization override its keys one by one, --noise-seed picks the noise (not an arm key);
+--control-rate 0 or --continuous runs the continuous law (--continuous ignores the arm's block and
+refuses the other digital flags). The binary then adds "sampling" to its JSON. A gains file's own
+`controller:` block (what `tune` tuned for) is not applied: a note on stderr says so.
+
+  /usr/bin/python3 bench/reference/mujoco_reference.py arms/iiwa7.yaml --gains DIR/gains.yaml \\
+      --q0=0,0,0,0,0,0,0 --qd=0.5,0.4,0,-1,0,0.6,0 --duration 20 --control-rate 1000 --delay 1
 """
 
 import argparse
@@ -28,6 +39,9 @@ import xml.etree.ElementTree as ET
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+# The arm file's `controller:` keys (SPEC §9) and the flags that override them.
+CONTROLLER_FLAGS = {"rate": "control_rate", "delay": "delay", "velocity_filter": "velocity_filter",
+                    "position_noise": "position_noise", "quantization": "quantization"}
 
 
 class InputError(Exception):
@@ -87,6 +101,59 @@ def joint_list(joints, key, n, default=None):
     return [float(x) for x in value]
 
 
+def arm_controller(arm, path):
+    """The arm file's `controller:` block as {key: number}; {} without one. Only the form is checked
+    here (the binary checks the domains, naming its flags)."""
+    block = arm.get("controller")
+    if block is None:
+        return {}
+    if not isinstance(block, dict):
+        raise InputError("%s: controller: expected a mapping" % path)
+    for key in block:
+        if key not in CONTROLLER_FLAGS:
+            raise InputError("%s: controller.%s: unknown key (expected %s)" % (path, key, ", ".join(CONTROLLER_FLAGS)))
+    if "rate" not in block:
+        raise InputError("%s: controller.rate: is required (Hz)" % path)
+    settings = {}
+    for key, value in block.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise InputError("%s: controller.%s: expected a number, got %r" % (path, key, value))
+        settings[key] = value
+    if not settings["rate"] > 0:
+        raise InputError("%s: controller.rate: must be > 0 Hz (no block, or --continuous: the continuous law)" % path)
+    if "delay" in settings and settings["delay"] != int(settings["delay"]):
+        raise InputError("%s: controller.delay: must be a whole number of samples" % path)
+    return settings
+
+
+def sampling_flags(args, arm, arm_path):
+    """The digital controller's flags for the binary: the arm's block, each key overridden by its
+    flag; none for the continuous law."""
+    given = {key: getattr(args, flag) for key, flag in CONTROLLER_FLAGS.items() if getattr(args, flag) is not None}
+    if args.noise_seed is not None:
+        given["noise_seed"] = args.noise_seed
+    if args.continuous:
+        if given:
+            key = next(iter(given))
+            raise InputError("--continuous: conflicts with --%s" % CONTROLLER_FLAGS.get(key, key).replace("_", "-"))
+        return []
+    settings = arm_controller(arm, arm_path)
+    try:
+        rate = float(given.get("rate", settings.get("rate", 0)))
+    except ValueError:
+        raise InputError("--control-rate: expected a number in Hz, got %r" % given["rate"])
+    if rate == 0:  # switched off on the command line: the arm's other keys go with it
+        settings = {}
+    settings.update(given)
+    flags = []
+    for key, value in settings.items():
+        if key == "delay" and not isinstance(value, str):
+            value = str(int(value))
+        flags += ["--" + CONTROLLER_FLAGS.get(key, key).replace("_", "-"),
+                  value if isinstance(value, str) else repr(float(value))]
+    return flags
+
+
 def build_command(args):
     arm_path = os.path.abspath(args.arm)
     arm = yaml.safe_load(open(arm_path))
@@ -104,6 +171,9 @@ def build_command(args):
         if "stiffness" in gains:
             print("mujoco_reference: note: the gains file's `stiffness` is ignored, as ejtune does "
                   "(use --stiffness)", file=sys.stderr)
+        if "controller" in gains:
+            print("mujoco_reference: note: the gains file's `controller:` block is not applied (the arm "
+                  "file's block and the flags are)", file=sys.stderr)
 
     def pick(flag, key, default=None):
         if flag is not None:
@@ -144,6 +214,7 @@ def build_command(args):
     for flag in ("tol", "rtol", "atol", "max_step"):
         if getattr(args, flag) is not None:
             cmd += ["--" + flag.replace("_", "-"), getattr(args, flag)]
+    cmd += sampling_flags(args, arm, arm_path)
     # Limits reported against (not enforced): speed on |q̇|, spring torque on |K δ|.
     speed = joint_list(joints, "speed_limit", n)
     if speed is None and all(j["velocity"] for j in chain):
@@ -163,6 +234,14 @@ def main(argv=None):
     p.add_argument("--qd", required=True)
     p.add_argument("--duration", required=True)
     p.add_argument("--no-limits", action="store_true")
+    for flag, what in (("control-rate", "Hz, the digital controller's rate (0: the continuous law)"),
+                       ("delay", "samples between measurement and torque (default 1 with a rate)"),
+                       ("velocity-filter", "Hz, low-pass on the velocity estimate (0: none)"),
+                       ("position-noise", "rad, standard deviation on θ and q"),
+                       ("quantization", "rad, encoder resolution"),
+                       ("noise-seed", "seed of the position noise")):
+        p.add_argument("--" + flag, help=what + " (overrides the arm's controller: block)")
+    p.add_argument("--continuous", action="store_true", help="ignore the arm's controller: block")
     p.add_argument("--binary", help="path of mujoco_elastic (default: $MUJOCO_ELASTIC, build/bench/)")
     p.add_argument("--json", action="store_true", help="accepted for symmetry; always JSON")
     p.add_argument("--print-command", action="store_true", help="print the mujoco_elastic command on stderr")
