@@ -111,6 +111,10 @@ function(ejtune_link name)
   endif()
 endfunction()
 
+# The deployable controller (SPEC §10): header-only, Eigen only, below everything that simulates it.
+ejtune_layer(ejtune_controller controller)
+ejtune_link(ejtune_controller Eigen3::Eigen)
+
 ejtune_layer(ejtune_model model)
 if(EJTUNE_SANITIZE)  # instrumented libraries need the sanitizers' runtimes in whatever links them
   target_link_options(ejtune_model INTERFACE -fsanitize=address,undefined)
@@ -121,7 +125,7 @@ if(EJTUNE_SANITIZE)  # instrumented libraries need the sanitizers' runtimes in w
 endif()
 # yaml-cpp: the static archive in the build (see above); an installed package links the
 # consumer's yaml-cpp target (ejtuneConfig.cmake finds it).
-ejtune_link(ejtune_model Eigen3::Eigen $<BUILD_INTERFACE:${EJTUNE_YAML}> $<INSTALL_INTERFACE:yaml-cpp>
+ejtune_link(ejtune_model ejtune_controller Eigen3::Eigen $<BUILD_INTERFACE:${EJTUNE_YAML}> $<INSTALL_INTERFACE:yaml-cpp>
             nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # The version, from project() above: ejtune --version and <ejtune/version.hpp>. The umbrella
 # header <ejtune/ejtune.hpp> lives in include/; both reach every layer through ejtune_model.

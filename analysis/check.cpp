@@ -43,6 +43,20 @@ void resolveAlpha(const Arm& arm, const CheckOptions& options, CheckResult& r) {
     throw std::invalid_argument("α must be positive and finite, got " + std::to_string(r.alpha));
 }
 
+// Where the sampled loop is checked: q_d and q0 when given, else the zero configuration (clamped
+// into the joint limits).
+std::vector<Eigen::VectorXd> sampledRestPoints(const Arm& arm, const CheckOptions& options) {
+  std::vector<Eigen::VectorXd> points;
+  if (options.q_desired) points.push_back(*options.q_desired);
+  if (options.q0 && (!options.q_desired || !options.q0->isApprox(*options.q_desired))) points.push_back(*options.q0);
+  if (points.empty()) {
+    Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.dof());
+    if (arm.limits) zero = zero.cwiseMax(arm.limits->lower).cwiseMin(arm.limits->upper);
+    points.push_back(zero);
+  }
+  return points;
+}
+
 }  // namespace
 
 CheckResult runCheck(const Arm& arm, const IterativeGains& gains, const CheckOptions& options) {
@@ -66,6 +80,7 @@ CheckResult runCheck(const Arm& arm, const IterativeGains& gains, const CheckOpt
     const Eigen::VectorXd q0 = options.q0 ? *options.q0 : *options.q_desired;
     r.statics = iterateStaticMap(arm, gains, q0, *options.q_desired, r.alpha, options.static_map);
   }
+  if (arm.sampling.sampled()) r.sampled = checkSampledLoop(arm, gains, sampledRestPoints(arm, options));
   return r;
 }
 
@@ -79,6 +94,7 @@ nlohmann::json CheckResult::toJson() const {
   if (!alpha_details.is_null()) j["alpha_bracket"]["details"] = alpha_details;
   if (global_gain) j["global_gain"] = global_gain->toJson();
   if (statics) j["static"] = statics->toJson();
+  if (sampled) j["sampled"] = sampled->toJson();
   if (!uncertainty.empty()) j["worst_case"] = worstCaseJson();
   // Which number is a proof and which an estimate (see the headers of each part).
   j["proven"] = {{"rho_bound", conditions.guarantee},
@@ -126,6 +142,7 @@ std::string CheckResult::briefReport() const {
   s << "α = " << alpha << " (" << alpha_source << "); " << conditions.briefReport();
   if (global_gain) s << "\n" << global_gain->briefReport();
   if (statics) s << "\n" << statics->briefReport();
+  if (sampled) s << "\n" << sampled->briefReport();
   return s.str();
 }
 
@@ -154,6 +171,7 @@ std::string CheckResult::fullReport() const {
   s << "\n" << conditions.fullReport() << "\n";
   if (global_gain) s << "\n" << global_gain->fullReport() << "\n";
   if (statics) s << "\n" << statics->fullReport() << "\n";
+  if (sampled) s << "\n" << sampled->briefReport() << "\n";
   s << "\nProven: ρ_bound " << (conditions.guarantee ? "(conditions hold)" : "— no guarantee (conditions fail)");
   if (global_gain)
     s << "; series bound " << (global_gain->contractsProven() ? "< 1 (global contraction)" : "≥ 1 (proves nothing)");

@@ -19,6 +19,7 @@
 
 #include <Eigen/Dense>
 
+#include "analysis/sampled_check.hpp"
 #include "analysis/alpha.hpp"
 #include "analysis/conditions.hpp"
 #include "analysis/static_map.hpp"
@@ -58,6 +59,8 @@ struct CheckResult {
   ConditionsResult conditions;
   std::optional<GlobalGainResult> global_gain;
   std::optional<StaticSequence> statics;
+  /// The sampled inner loop at q_d (and q0), when the arm has a digital controller (SPEC §4).
+  std::optional<SampledCheck> sampled;
 
   /// SPEC §8: {"conditions": {a, b, c, d}, "all_hold", "alpha", "gamma_max", "beta_max",
   /// "rho_bound", "static": {"rho_local", "iterations"}} plus labelled extras; with uncertainty

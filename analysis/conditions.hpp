@@ -19,7 +19,7 @@
 
 #include <Eigen/Dense>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 
 namespace ejtune {
 

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 
+#include "model/sampling_rules.hpp"
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
@@ -52,7 +53,7 @@ GainSet readGainSet(const std::string& path, int n) {
   const YAML::Node root = loadYamlDocument(text, path, "gains file");
   if (!root.IsMap()) throw InputError(path, 1, "", "a gains file must be a YAML mapping");
   const std::set<std::string> allowed = {"kp", "kd", "beta", "gamma", "trigger", "period",
-                                         "threshold", "min_dwell", "ramp", "ramp_speed", "arm", "stiffness", "mode"};
+                                         "threshold", "min_dwell", "ramp", "ramp_speed", "arm", "stiffness", "mode", "controller"};
   for (const auto& entry : root) {
     if (!entry.first.IsScalar())
       throw InputError(path, entry.first.Mark().line + 1, "", "keys must be plain names, not a list or a mapping");
@@ -107,6 +108,12 @@ GainSet readGainSet(const std::string& path, int n) {
   if (root["mode"] && !(root["mode"].IsScalar() && (root["mode"].Scalar() == "strict" || root["mode"].Scalar() == "relaxed")))
     throw InputError(path, root["mode"].Mark().line + 1, "mode", "must be strict or relaxed");
   if (root["stiffness"]) (void)readPositiveVector(root["stiffness"], path, "stiffness", n);
+  // The controller the gains were tuned for: `continuous`, or an arm file's controller: block.
+  if (const YAML::Node block = root["controller"]) {
+    if (block.IsScalar() && block.Scalar() == "continuous") set.sampling = Sampling{};
+    else if (block.IsMap()) set.sampling = readSamplingBlock(block, path);
+    else throw InputError(path, block.Mark().line + 1, "controller", "must be 'continuous' or a controller: mapping (SPEC §9)");
+  }
   return set;
 }
 
@@ -133,6 +140,16 @@ void writeGainSet(const std::string& path, const GainSet& set) {
   if (set.ramp_speed.size()) {
     out << YAML::Key << "ramp_speed" << YAML::Value;
     vec(set.ramp_speed);
+  }
+  if (set.sampling) {
+    out << YAML::Key << "controller" << YAML::Value;
+    const Sampling& s = *set.sampling;
+    if (!s.sampled()) out << "continuous";
+    else
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "rate" << YAML::Value << s.rate << YAML::Key << "delay"
+          << YAML::Value << s.delay << YAML::Key << "velocity_filter" << YAML::Value << s.velocity_filter
+          << YAML::Key << "position_noise" << YAML::Value << s.position_noise << YAML::Key << "quantization"
+          << YAML::Value << s.quantization << YAML::EndMap;
   }
   out << YAML::EndMap;
   writeFileAtomically(path, std::string(out.c_str()) + "\n");

@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "analysis/iterative_controller.hpp"
-#include "analysis/update_trigger.hpp"
+#include "controller/iterative_controller.hpp"
+#include "controller/update_trigger.hpp"
 #include "model/option_problem.hpp"
 
 namespace ejtune {
@@ -17,6 +17,9 @@ struct GainSet {
   UpdateTrigger trigger;
   double ramp = 0.0;            ///< reference ramp S [s], 0 = a step
   Eigen::VectorXd ramp_speed;   ///< V_j [rad/s]: each ramp stretched to keep its peak speed ≤ V_j (empty: none)
+  /// The controller the set was tuned for (gains file `controller:`; rate 0: continuous time);
+  /// empty when the file does not say. Informational: runs use the arm's controller.
+  std::optional<Sampling> sampling;
 
   /// The first value out of its domain (K_P > 0, K_D ≥ 0, β > 0, γ finite, T ≥ 1 ms, thr > 0,
   /// min_dwell ≥ 0, ramp ≥ 0, V_j > 0), with the flag that sets it; nullopt when all are in.
@@ -31,7 +34,7 @@ struct GainSet {
 };
 
 /// Reads a gains file (keys: kp, kd, beta, gamma, trigger, period, threshold, min_dwell, ramp,
-/// ramp_speed).
+/// ramp_speed, controller).
 /// Vectors must have n entries (a single number is broadcast). Throws InputError.
 GainSet readGainSet(const std::string& path, int n);
 

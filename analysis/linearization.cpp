@@ -1,4 +1,4 @@
-#include "tuner/linearization.hpp"
+#include "analysis/linearization.hpp"
 
 #include <cmath>
 #include <limits>

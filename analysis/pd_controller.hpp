@@ -2,8 +2,8 @@
 // It is the iterative scheme before its first update, and shows the steady-state error.
 #pragma once
 
-#include "analysis/controller.hpp"
-#include "analysis/iterative_controller.hpp"
+#include "controller/controller.hpp"
+#include "controller/iterative_controller.hpp"
 
 namespace ejtune {
 

@@ -2,8 +2,8 @@
 //   u = K_P (θ_d − θ) − K_D θ̇ + g(q_d),   θ_d = q_d + K⁻¹ g(q_d).
 #pragma once
 
-#include "analysis/controller.hpp"
-#include "analysis/iterative_controller.hpp"
+#include "controller/controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "model/elastic_plant.hpp"
 
 namespace ejtune {

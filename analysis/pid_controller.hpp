@@ -4,8 +4,8 @@
 //   u = (K_P/β)(q_d − θ) − K_D θ̇ + K_I z,   ż = q_d − q.
 #pragma once
 
-#include "analysis/controller.hpp"
-#include "analysis/iterative_controller.hpp"
+#include "controller/controller.hpp"
+#include "controller/iterative_controller.hpp"
 
 namespace ejtune {
 

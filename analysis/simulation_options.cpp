@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "analysis/simulator.hpp"
+#include "model/sampling_rules.hpp"
 
 namespace ejtune {
 
@@ -30,6 +31,10 @@ std::optional<OptionProblem> SimulationOptions::problem() const {
   if (!(max_steps >= 1) || max_steps > 1'000'000'000'000L)
     return OptionProblem{"max_steps", "max-steps", "must be in [1, 1e12]"};
   if (!(max_step > 0)) return OptionProblem{"max_step", "max-step", "must be positive"};
+  if (auto problem = samplingProblem(sampling)) {
+    problem->member = "sampling." + problem->member;
+    return problem;
+  }
   return std::nullopt;
 }
 

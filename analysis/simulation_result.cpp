@@ -6,6 +6,7 @@
 
 #include "model/input_error.hpp"
 #include "model/output_file.hpp"
+#include "model/sampling_rules.hpp"
 
 namespace ejtune {
 
@@ -18,6 +19,7 @@ nlohmann::json toJsonArray(const Eigen::VectorXd& v) {
 nlohmann::json SimulationResult::toJson() const {
   nlohmann::json j;
   j["controller"] = controller;
+  if (sampling.sampled()) j["sampling"] = samplingJson(sampling);
   j["updates"] = nlohmann::json::array();
   for (const auto& u : updates) {
     j["updates"].push_back({{"time", u.time},
@@ -86,7 +88,9 @@ std::string SimulationResult::peaksReport() const {
 
 std::string SimulationResult::briefReport() const {
   std::ostringstream s;
-  s << controller << ": ";
+  s << controller;
+  if (sampling.sampled()) s << " (sampled: " << samplingText(sampling) << ")";
+  s << ": ";
   if (diverged)
     s << "diverged at t = " << (divergence_time ? *divergence_time : final_time) << " s ("
       << divergence_reason << ")";

@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "controller/sampling.hpp"
 #include "model/actuator_limits.hpp"
 
 namespace ejtune {
@@ -33,6 +34,7 @@ struct TimeSeries {
 
 struct SimulationResult {
   std::string controller;
+  Sampling sampling;                        ///< the digital controller it ran as (rate 0: continuous time)
   std::vector<UpdateRecord> updates;
   double final_time = 0.0;
   Eigen::VectorXd final_q, final_theta;

@@ -8,10 +8,11 @@
 #include <limits>
 #include <optional>
 
-#include "analysis/controller.hpp"
+#include "controller/controller.hpp"
+#include "controller/sampling.hpp"
 #include "analysis/integrator.hpp"
 #include "analysis/simulation_result.hpp"
-#include "analysis/update_trigger.hpp"
+#include "controller/update_trigger.hpp"
 #include "model/elastic_plant.hpp"
 #include "model/option_problem.hpp"
 
@@ -21,6 +22,9 @@ struct SimulationOptions {
   double duration = 12.0;       ///< horizon [s]
   double tolerance = 1e-3;      ///< convergence: ‖q − q_d‖∞ ≤ tolerance [rad]
   UpdateTrigger trigger;        ///< when iterations end (learning controllers only)
+  /// The robot's digital controller (SPEC §2): with a rate, the iterative controller runs sampled
+  /// (analysis/sampled_simulator.hpp); baselines and rate 0 run the continuous-time law.
+  Sampling sampling;
   double absolute_tolerance = 1e-9;  ///< integrator, per state component (final q good to ~1e-10 rad on the seed runs)
   double relative_tolerance = 1e-9;  ///< integrator
   double max_step = 0.05;       ///< largest integration step [s]

@@ -9,7 +9,7 @@
 // whose rest position the feed-forward shifts to r)
 //   W(q) = U(q) + ½ (q − r)ᵀ K_s (q − r),   K_s = K K_P' (K + K_P')⁻¹,   r = θ_ref + K_P'⁻¹ u_{i−1},
 // since ∇W = g(q) + K_s (q − r) = (I + K_P'K⁻¹)⁻¹ [g(q) + K_P'(q + K⁻¹g(q) − θ_ref) − u_{i−1}].
-// The update law (SPEC §2, analysis/iterative_controller.hpp) then gives
+// The update law (SPEC §2, controller/iterative_controller.hpp) then gives
 //   u_i = K_P'(θ_{d,i−1} − θ_i) + u_{i−1} = g(q_i),   θ_{d,i} = θ_i + q_d − q_i = q_d + K⁻¹ u_i.
 //
 // Per iteration we report what is proven and what is not:
@@ -34,7 +34,7 @@
 
 #include <Eigen/Dense>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "model/arm.hpp"
 
 namespace ejtune {

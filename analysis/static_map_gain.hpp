@@ -22,7 +22,7 @@
 
 #include <Eigen/Dense>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "model/arm.hpp"
 
 namespace ejtune {

@@ -15,7 +15,7 @@
 #include <string>
 #include <thread>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "model/elastic_plant.hpp"

@@ -22,7 +22,7 @@
 #include <cstdlib>
 #include <map>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "model/elastic_plant.hpp"

@@ -1,7 +1,7 @@
 // Speed of the foundation: the plant's right-hand side and the seed "high" 12-s run (SPEC §7).
 #include <benchmark/benchmark.h>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "model/elastic_plant.hpp"

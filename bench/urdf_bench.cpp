@@ -3,7 +3,7 @@
 // of the iterative scheme through analysis/simulator.hpp at the simulator's default tolerances.
 #include <benchmark/benchmark.h>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "model/elastic_plant.hpp"

@@ -6,6 +6,7 @@
 
 #include "analysis/check.hpp"
 #include "cli/common.hpp"
+#include "cli/sampling_flags.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
@@ -15,6 +16,7 @@ namespace {
 
 struct CheckFlags {
   ArmFlags arm;
+  SamplingFlags sampling;
   UncertaintyFlags uncertainty;
   GainFlags gains;
   OutputFlags output;
@@ -38,6 +40,7 @@ long countFlag(const std::string& text, const std::string& flag, long minimum) {
 
 int run(const CheckFlags& f) {
   Arm arm = loadArm(f.arm);
+  applySamplingFlags(f.sampling, arm);
   applyUncertaintyFlags(f.uncertainty, arm);
   const int n = arm.dof();
   const GainSet set = resolveGainSet(f.gains, n);
@@ -89,6 +92,7 @@ const Registrar registrar({20, [](CLI::App& app) -> std::function<int()> {
   CLI::App* sub = app.add_subcommand(
       "check", "convergence conditions (a)–(d), ρ_bound and the infinite-dwell iteration map (ρ_local)");
   addArmFlags(sub, flags->arm);
+  addSamplingFlags(sub, flags->sampling);
   addUncertaintyFlags(sub, flags->uncertainty);
   addGainFlags(sub, flags->gains, false);
   sub->add_option("--qd", flags->qd, "desired link position q_d: adds the static sequence and ρ_local [rad]");

@@ -12,6 +12,7 @@
 #include "analysis/alpha.hpp"
 #include "analysis/condition_alpha.hpp"
 #include "cli/common.hpp"
+#include "cli/sampling_flags.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
@@ -33,6 +34,7 @@ constexpr double kMaxRegionHorizon = 10000.0;  ///< longest --duration [s]
 
 struct RegionFlags {
   ArmFlags arm;
+  SamplingFlags sampling;
   UncertaintyFlags uncertainty;
   GainFlags gains;
   std::string q0, qd, duration, tol, model = "reduced";
@@ -125,6 +127,7 @@ int run(const RegionFlags& f) {
   // Everything the user gave is checked before anything runs or is written.
   RegionBase base;
   base.arm = loadArm(f.arm);
+  applySamplingFlags(f.sampling, base.arm);
   applyUncertaintyFlags(f.uncertainty, base.arm);
   const int n = base.arm.dof();
   base.set = resolveGainSet(f.gains, n);
@@ -140,6 +143,7 @@ int run(const RegionFlags& f) {
   base.simulation.tolerance = positiveScalarFlag(f.tol, "--tol", base.simulation.tolerance);
   base.simulation.max_seconds = kRegionRunSeconds;  // a stiff point ends as a stopped run, not a hang
   applyLimits(resolveLimits(f.limits, base.arm), base.simulation);
+  base.simulation.sampling = base.arm.sampling;  // the robot's digital controller, when it has one
   base.model = parseDriveModel(f.model);
   const ElasticJointPlant check_model(base.arm, base.model);  // the complete model needs a planar arm
 
@@ -328,6 +332,7 @@ const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
   auto flags = std::make_shared<RegionFlags>();
   CLI::App* sub = app.add_subcommand("region", "convergence regions over two parameters: theory, static map, simulation");
   addArmFlags(sub, flags->arm);
+  addSamplingFlags(sub, flags->sampling);
   addUncertaintyFlags(sub, flags->uncertainty);
   sub->add_option("--x", flags->x,
                   "x axis NAME:LO:HI, NAME one of stiffness_scale, kp_scale, kd_scale, beta, gamma, period, "

@@ -3,12 +3,14 @@
 #include <fstream>
 #include <iostream>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/pd_controller.hpp"
 #include "analysis/pd_gravity_controller.hpp"
 #include "analysis/pid_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "cli/common.hpp"
+#include "cli/sampling_flags.hpp"
+#include "model/sampling_rules.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
@@ -24,6 +26,7 @@ constexpr double kSimulateMaxSeconds = 120.0;
 
 struct SimulateFlags {
   ArmFlags arm;
+  SamplingFlags sampling;
   GainFlags gains;
   RunFlags run;
   OutputFlags output;
@@ -42,8 +45,20 @@ std::unique_ptr<Controller> makeController(const std::string& kind, const GainSe
                    "must be iterative, pd, pd-gravity or pid, not '" + kind + "'");
 }
 
+// The gains were tuned for one controller and are run on another (issue 22: gains tuned in
+// continuous time diverge as a 1-kHz loop): say so, and say when a baseline ignores the sampling.
+void warnAboutController(const SimulateFlags& f, const GainSet& set, const Sampling& sampling) {
+  if (f.run.controller != "iterative" && sampling.sampled())
+    std::cerr << "simulate: note: the " << f.run.controller
+              << " baseline runs in continuous time; the digital controller applies to the iterative scheme\n";
+  if (set.sampling && !(*set.sampling == sampling))
+    std::cerr << "simulate: warning: " << f.gains.gains_file << " was tuned for " << samplingText(*set.sampling)
+              << ", this run is " << samplingText(sampling) << "\n";
+}
+
 int run(const SimulateFlags& f) {
-  const Arm arm = loadArm(f.arm);
+  Arm arm = loadArm(f.arm);
+  applySamplingFlags(f.sampling, arm);
   const int n = arm.dof();
   const GainSet set = resolveGainSet(f.gains, n);
   const Eigen::VectorXd q0 = parseVectorFlag(f.run.q0, n, "--q0");
@@ -55,6 +70,7 @@ int run(const SimulateFlags& f) {
   if (!f.rtol.empty()) options.relative_tolerance = parseScalarFlag(f.rtol, "--rtol");
   if (!f.atol.empty()) options.absolute_tolerance = parseScalarFlag(f.atol, "--atol");
   applyLimits(resolveLimits(f.run.limits, arm), options);
+  options.sampling = arm.sampling;
   if (!f.integrator.empty()) {
     const auto integrator = parseIntegrator(f.integrator);
     if (!integrator)
@@ -74,6 +90,7 @@ int run(const SimulateFlags& f) {
   if ((ki.array() < 0).any()) throw InputError("--ki", 0, "--ki", "K_I must be non-negative");
   const ElasticJointPlant plant(arm, parseDriveModel(f.run.model));
   auto controller = makeController(f.run.controller, set, qd, ki, plant);
+  warnAboutController(f, set, arm.sampling);
   const std::string out = prepareOutDir(f.output);
   options.record_series = !out.empty();
 
@@ -110,6 +127,7 @@ const Registrar registrar({30, [](CLI::App& app) -> std::function<int()> {
   auto flags = std::make_shared<SimulateFlags>();
   CLI::App* sub = app.add_subcommand("simulate", "run the closed loop on the full elastic-joint model");
   addArmFlags(sub, flags->arm);
+  addSamplingFlags(sub, flags->sampling);
   addGainFlags(sub, flags->gains, true);
   addRunFlags(sub, flags->run);
   sub->add_option("--rtol", flags->rtol, "integrator relative tolerance (default 1e-9)");

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "cli/common.hpp"
+#include "cli/sampling_flags.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
@@ -21,6 +22,7 @@ namespace {
 
 struct TuneFlags {
   ArmFlags arm;
+  SamplingFlags sampling;
   UncertaintyFlags uncertainty;
   OutputFlags output;
   std::string mode = "strict", trigger = "timer", surrogate = "dwell", model = "reduced";
@@ -78,6 +80,7 @@ int interrupted(const TuneFlags& f, const TuneResult& result, nlohmann::json jso
 
 int run(const TuneFlags& f) {
   Arm arm = loadArm(f.arm);
+  applySamplingFlags(f.sampling, arm);
   applyUncertaintyFlags(f.uncertainty, arm);
   TuneOptions options;
   if (f.mode == "strict") options.mode = TuneMode::strict;
@@ -224,6 +227,7 @@ const Registrar registrar({40, [](CLI::App& app) -> std::function<int()> {
   auto flags = std::make_shared<TuneFlags>();
   CLI::App* sub = app.add_subcommand("tune", "find the gains that converge fastest, verified in simulation");
   addArmFlags(sub, flags->arm);
+  addSamplingFlags(sub, flags->sampling);
   addUncertaintyFlags(sub, flags->uncertainty);
   sub->add_option("--mode", flags->mode, "strict: impose (a)-(d); relaxed: report them only (default strict)");
   addScenarioFlags(sub, flags->scenario, "seed of --random; held-out scenarios use seed + 1 (default 1)",

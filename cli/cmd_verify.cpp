@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/common.hpp"
+#include "cli/sampling_flags.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
@@ -18,6 +19,7 @@ namespace {
 
 struct VerifyFlags {
   ArmFlags arm;
+  SamplingFlags sampling;
   GainFlags gains;
   OutputFlags output;
   ScenarioFlags scenario;
@@ -35,6 +37,7 @@ constexpr int kMaxPlants = 1000;
 
 int run(const VerifyFlags& f) {
   Arm arm = loadArm(f.arm);
+  applySamplingFlags(f.sampling, arm);
   applyUncertaintyFlags(f.uncertainty, arm);
   const int n = arm.dof();
   if (f.plants < 0 || f.plants > kMaxPlants)
@@ -56,6 +59,7 @@ int run(const VerifyFlags& f) {
   options.progress = f.progress.show(false);
   options.run.tolerance = positiveScalarFlag(f.tol, "--tol", options.run.tolerance);
   options.run.limits = resolveLimits(f.limits, arm);
+  options.run.sampling = arm.sampling;
   options.run.max_horizon = positiveScalarFlag(f.max_horizon, "--duration", options.run.max_horizon);
   if (const auto problem = options.problem()) throw flagError(*problem);  // VerificationOptions' rules
   const ElasticJointPlant plant(arm, parseDriveModel(f.model));
@@ -100,6 +104,7 @@ const Registrar registrar({50, [](CLI::App& app) -> std::function<int()> {
   auto flags = std::make_shared<VerifyFlags>();
   CLI::App* sub = app.add_subcommand("verify", "run a gain set in the full simulator on a scenario set");
   addArmFlags(sub, flags->arm);
+  addSamplingFlags(sub, flags->sampling);
   addGainFlags(sub, flags->gains, true);
   addScenarioFlags(sub, flags->scenario, "seed of --random (default 1)", "a start (with --qd), added to the set",
                    "a target (with --q0), added to the set");

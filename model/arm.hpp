@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/sampling.hpp"
 #include "model/actuator_limits.hpp"
 #include "model/planar_arm.hpp"
 #include "model/rigid_body_model.hpp"
@@ -50,6 +51,8 @@ struct Arm {
   std::vector<SpatialJointDescription> urdf_joints;
   /// What is not known about the arm (SPEC §5, §9 `uncertainty:`); empty: the nominal arm only.
   Uncertainty uncertainty;
+  /// The robot's digital controller (SPEC §2, §9 `controller:`); rate 0: the continuous law.
+  Sampling sampling;
 
   int dof() const { return rigid ? rigid->dof() : 0; }
   /// The closed-form planar model, or nullptr for other kinds.

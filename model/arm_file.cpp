@@ -10,6 +10,7 @@
 
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
+#include "model/sampling_rules.hpp"
 #include "model/urdf_chain.hpp"
 #include "model/yaml_document.hpp"
 #include "model/yaml_reader.hpp"
@@ -98,7 +99,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
   const Reader r(path);
   const YAML::Node root = loadYamlDocument(text, path, "arm file");
   if (!root.IsMap()) throw InputError(path, 1, "", "an arm file must be a YAML mapping (SPEC §9)");
-  r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints", "uncertainty"});
+  r.rejectUnknownKeys(root, "", {"name", "kind", "urdf", "gravity", "links", "joints", "controller", "uncertainty"});
 
   Arm arm;
   arm.source_file = path;
@@ -165,6 +166,7 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       arm.limits = box;
     }
   }
+  if (root["controller"]) arm.sampling = readSamplingBlock(root["controller"], path);
   if (root["uncertainty"]) arm.uncertainty = readUncertainty(root["uncertainty"], path, arm.kind == ArmKind::planar);
   return arm;
 }

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "analysis/update_trigger.hpp"
+#include "controller/update_trigger.hpp"
 
 namespace ejtune {
 

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "reports/region_verdicts.hpp"
 
 namespace ejtune {

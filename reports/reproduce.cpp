@@ -12,7 +12,7 @@
 
 #include "analysis/alpha.hpp"
 #include "analysis/conditions.hpp"
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/static_map.hpp"
 #include "analysis/pd_controller.hpp"
 #include "analysis/simulator.hpp"

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "model/elastic_plant.hpp"

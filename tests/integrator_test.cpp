@@ -11,7 +11,7 @@
 
 #include "analysis/dop853_stepper.hpp"
 #include "analysis/integrator.hpp"
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/pd_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm.hpp"

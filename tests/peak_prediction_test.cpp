@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "tuner/peak_prediction.hpp"

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <set>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "reports/region_report.hpp"
 #include "reports/seed_scenarios.hpp"
 

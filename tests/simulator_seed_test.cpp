@@ -18,7 +18,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm.hpp"
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/pd_controller.hpp"
 #include "analysis/pd_gravity_controller.hpp"
 #include "analysis/pid_controller.hpp"

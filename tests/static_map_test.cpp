@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "analysis/static_map.hpp"
 #include "analysis/static_map_gain.hpp"

@@ -6,12 +6,12 @@
 
 #include <cmath>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "analysis/static_map.hpp"
 #include "model/arm_file.hpp"
 #include "tuner/dwell_map.hpp"
-#include "tuner/linearization.hpp"
+#include "analysis/linearization.hpp"
 #include "tuner/scenario_set.hpp"
 
 namespace ejtune {

@@ -5,7 +5,7 @@
 
 #include <limits>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "tuner/stage2_nlopt.hpp"

@@ -5,7 +5,7 @@
 #include <atomic>
 #include <stdexcept>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "tuner/verification.hpp"

@@ -6,7 +6,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <iostream>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "model/elastic_plant.hpp"

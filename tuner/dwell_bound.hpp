@@ -25,7 +25,7 @@
 
 #include "analysis/gain_set.hpp"
 #include "model/elastic_plant.hpp"
-#include "tuner/linearization.hpp"
+#include "analysis/linearization.hpp"
 #include "tuner/scenario_set.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/workspace.hpp"
@@ -48,6 +48,8 @@ class DwellBound {
 
   bool empty() const { return rest_points_.empty(); }
   std::size_t restPoints() const { return rest_points_.size(); }
+  /// The closed loop linearised at each rest point (the sampled-loop gate checks the same points).
+  const std::vector<LinearizedPlant>& linearizations() const { return rest_points_; }
   /// The largest T_settle over the rest points for the motor PD K_P' = K_P/β, K_D [s]; +∞ when
   /// the linear loop is not stable at one of them.
   double settleTime(const Eigen::VectorXd& kp_over_beta, const Eigen::VectorXd& kd) const;

@@ -16,7 +16,7 @@
 
 #include <Eigen/Dense>
 
-#include "tuner/linearization.hpp"
+#include "analysis/linearization.hpp"
 
 namespace ejtune {
 

@@ -46,7 +46,10 @@ TaskCodec<RunRequest> runRequestCodec() {
         {"absolute_tolerance", s.absolute_tolerance}, {"relative_tolerance", s.relative_tolerance},
         {"integrator", static_cast<int>(s.integrator)}, {"max_steps_per_second", s.max_steps_per_second},
         {"stop_when_converged", s.stop_when_converged}, {"converge_by", s.converge_by},
-        {"max_seconds", s.max_seconds}, {"held_out", r.held_out}};
+        {"max_seconds", s.max_seconds}, {"held_out", r.held_out},
+        {"rate", s.sampling.rate}, {"delay", s.sampling.delay}, {"velocity_filter", s.sampling.velocity_filter},
+        {"position_noise", s.sampling.position_noise}, {"quantization", s.sampling.quantization},
+        {"noise_seed", s.sampling.noise_seed}};
     const std::vector<std::uint8_t> bytes = nlohmann::json::to_msgpack(j);
     return std::string(bytes.begin(), bytes.end());
   };
@@ -85,6 +88,12 @@ TaskCodec<RunRequest> runRequestCodec() {
     s.converge_by = j.at("converge_by").get<double>();
     s.max_seconds = j.at("max_seconds").get<double>();
     r.held_out = j.at("held_out").get<bool>();
+    s.sampling.rate = j.at("rate").get<double>();
+    s.sampling.delay = j.at("delay").get<int>();
+    s.sampling.velocity_filter = j.at("velocity_filter").get<double>();
+    s.sampling.position_noise = j.at("position_noise").get<double>();
+    s.sampling.quantization = j.at("quantization").get<double>();
+    s.sampling.noise_seed = j.at("noise_seed").get<std::uint64_t>();
     return r;
   };
   return {encode, decode};

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/simulator.hpp"
 
 namespace ejtune {
@@ -14,6 +14,7 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
   SimulationOptions options;
   options.tolerance = settings.tolerance;
   options.trigger = set.trigger;
+  options.sampling = settings.sampling;
   options.torque_limit = settings.limits.torque;
   options.speed_limit = settings.limits.speed;
   options.spring_torque_limit = settings.limits.spring_torque;

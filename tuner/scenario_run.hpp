@@ -36,6 +36,8 @@ struct RunSettings {
   /// Wall-clock budget of one run [s] (issue 15): a stiff plant (K = 1e12) ends as a stopped run,
   /// not an hours-long verification; real runs take well under a second.
   double max_seconds = 120.0;
+  /// The robot's digital controller (SPEC §2): with a rate the runs are sampled.
+  Sampling sampling;
 };
 
 struct ScenarioOutcome {

@@ -249,6 +249,18 @@ Stage2Score scoreOutcomes(const std::vector<ScenarioOutcome>& outcomes, const Ca
   return score;
 }
 
+// A candidate whose sampled loop is beyond its margin (TuningCases::sampled_excess): infeasible,
+// above every simulated score (≤ 10 max_horizon, + the limit penalty), with a slope towards the
+// margin. value 0: within the margin, to be simulated.
+Stage2Score sampledGateScore(const TuningCases& cases, const Candidate& candidate, const RunSettings& run) {
+  Stage2Score score;
+  const double excess = cases.sampled_excess ? cases.sampled_excess(candidate) : 0.0;
+  if (excess > 0.0) {
+    score.within_limit = false;
+    score.value = 14.0 * run.max_horizon * (1.0 + std::min(excess, 1e6));
+  }
+  return score;
+}
 
 }  // namespace
 
@@ -260,7 +272,10 @@ std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::ve
   const std::size_t m = cases.size();
   std::vector<CaseJob> jobs;
   jobs.reserve(candidates.size() * m);
+  std::vector<Stage2Score> gated;
   for (const Candidate& c : candidates) {
+    gated.push_back(sampledGateScore(cases, c, run));
+    if (gated.back().value > 0.0) continue;
     const std::vector<CaseJob> each = caseJobs(cases, loopGains(c), settings);
     jobs.insert(jobs.end(), each.begin(), each.end());
   }
@@ -269,16 +284,23 @@ std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::ve
   std::vector<ScenarioOutcome> outcomes(ran.size());
   std::vector<char> skipped(ran.size(), 0);
   for (std::size_t k = 0; k < ran.size(); ++k) ran[k] ? void(outcomes[k] = *ran[k]) : void(skipped[k] = 1);
+  std::size_t first = 0;  // the first outcome of the next simulated candidate
   std::vector<Stage2Score> scores;
   for (std::size_t c = 0; c < candidates.size(); ++c) {
-    if (std::any_of(skipped.begin() + c * m, skipped.begin() + (c + 1) * m, [](char s) { return s != 0; })) {
+    if (!gated[c].complete || gated[c].value > 0.0) {  // beyond the sampled loop's margin: not simulated
+      scores.push_back(gated[c]);
+      continue;
+    }
+    const std::size_t begin = first;
+    first += m;
+    if (std::any_of(skipped.begin() + begin, skipped.begin() + begin + m, [](char s) { return s != 0; })) {
       Stage2Score incomplete;
       incomplete.value = kInf;
       incomplete.complete = false;
       scores.push_back(incomplete);
       continue;
     }
-    scores.push_back(scoreOutcomes({outcomes.begin() + c * m, outcomes.begin() + (c + 1) * m}, candidates[c], run));
+    scores.push_back(scoreOutcomes({outcomes.begin() + begin, outcomes.begin() + begin + m}, candidates[c], run));
   }
   return scores;
 }
@@ -286,6 +308,7 @@ std::vector<Stage2Score> scoreCandidates(const TuningCases& cases, const std::ve
 Stage2Score scoreCandidate(const TuningCases& cases, const Candidate& candidate, const RunSettings& run,
                            double horizon, bool adaptive, const CaseRunner& runner) {
   if (!adaptive) return scoreCandidates(cases, {candidate}, run, horizon, runner).front();
+  if (const Stage2Score gated = sampledGateScore(cases, candidate, run); gated.value > 0.0) return gated;
   RunSettings settings = run;
   settings.min_horizon = std::min(run.min_horizon, horizon);
   return scoreOutcomes(runner.runAll(caseJobs(cases, loopGains(candidate), settings)), candidate, run);

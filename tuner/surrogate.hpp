@@ -21,7 +21,7 @@
 #include "analysis/gain_set.hpp"
 #include "model/arm.hpp"
 #include "model/elastic_plant.hpp"
-#include "tuner/linearization.hpp"
+#include "analysis/linearization.hpp"
 #include "tuner/scenario_set.hpp"
 
 namespace ejtune {

@@ -1,6 +1,8 @@
+#include "tuner/sampled_gate.hpp"
 #include "tuner/tuner.hpp"
 
 #include "analysis/condition_alpha.hpp"
+#include "model/sampling_rules.hpp"
 #include "model/text_format.hpp"
 
 #include "model/uncertain_plant.hpp"
@@ -15,7 +17,7 @@
 #include "analysis/simulation_result.hpp"
 #include "analysis/static_map.hpp"
 #include "model/input_error.hpp"
-#include "tuner/linearization.hpp"
+#include "analysis/linearization.hpp"
 
 namespace ejtune {
 
@@ -233,6 +235,7 @@ Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const Sear
   // with a 19× smaller update error (bench/integrator_bench, README); on the seed arm 1.5×.
   s2.run.integrator = Integrator::dop853;
   s2.run.limits = options.limits;
+  s2.run.sampling = arm.sampling;  // the controller the robot runs (SPEC §2): every search run sees it
   s2.run.stop_on_limit = options.limits.any();  // a candidate that breaks a limit is out: stop paying for it
   // Long enough for three settle windows of the longest period allowed.
   s2.run.max_horizon = std::min(options.max_horizon, std::max(options.stage2_max_horizon, 6.0 * bounds.period.upper));
@@ -334,12 +337,25 @@ void refineRobust(const std::vector<Scenario>& scenarios, const TuneOptions& opt
 // Step 4: stage 2 from stage 1's point (the starts stretched to the limits first), the robust
 // cutting-plane round over plants (an uncertain arm), then the workspace rounds over pairs; the
 // grown tuning set lands in result.tuning_scenarios.
-void searchStep(const Arm& arm, const TunePlantList& list, const Candidate& start, const SearchBounds& bounds,
-                const WorkspaceBox& box, const DwellBound& dwell, TuningCases& cases, const TuneOptions& options,
-                TuneResult& result, const CaseRunner& runner, const Say& say) {
+// Step 4c: with a digital controller, starts within the sampled loop's margin (tuner/sampled_gate.hpp):
+// the continuous-time optimum of stage 1 and the textbook loop are often unstable as sampled, and a
+// search among infeasible points has no convergence time to follow.
+void stabiliseStarts(const SampledGate& gate, const SearchBounds& bounds, Candidate& start, Stage2Options& s2,
+                     const Say& say) {
+  const double before = gate.radius(start);
+  start = gate.stabilise(start, bounds);
+  for (Candidate& c : s2.alternatives) c = gate.stabilise(c, bounds);
+  say("stage 2: stage 1's point has ρ_sampled " + std::to_string(before) + ", the start " +
+      std::to_string(gate.radius(start)) + " (margin " + std::to_string(gate.largestRadius()) + ")");
+}
+
+void searchStep(const Arm& arm, const TunePlantList& list, Candidate start, const SearchBounds& bounds,
+                const WorkspaceBox& box, const DwellBound& dwell, const SampledGate* gate, TuningCases& cases,
+                const TuneOptions& options, TuneResult& result, const CaseRunner& runner, const Say& say) {
   auto cancelled = [&] { return options.cancel && options.cancel->load(); };
   const bool impose = options.mode == TuneMode::strict && options.settle_dwell;
   Stage2Options s2 = stage2Options(arm, cases, bounds, options, result, impose ? &dwell : nullptr, say);
+  if (gate) stabiliseStarts(*gate, bounds, start, s2, say);
   if (options.limits.any()) stretchStarts(cases, bounds, start, s2, runner, say);
   const std::vector<Scenario> given = cases.scenarios;
   result.stage2 = runStage2(cases, start, s2, runner);
@@ -358,6 +374,7 @@ void splitAndCheck(const Arm& arm, const Eigen::VectorXd& K_conditions, const st
                    const TuneOptions& options, TuneResult& result) {
   result.gains = splitGains(result.stage2->best, result.alpha, options.kp_margin);
   result.gains.gamma = checkConditions(K_conditions, result.gains.gains, result.alpha).gamma;
+  result.gains.sampling = arm.sampling;  // the gains file records the controller they were tuned for
   CheckOptions check;
   const bool computed_here = result.alpha_result.has_value();
   const bool certified = computed_here && result.alpha_result->certified;
@@ -557,6 +574,7 @@ void verifyStep(const Arm& arm, const TunePlantList& list, const std::vector<Sce
   VerificationOptions v;
   v.run.tolerance = options.tolerance;
   v.run.limits = options.limits;
+  v.run.sampling = arm.sampling;
   v.run.max_horizon = options.max_horizon;
   v.progress = options.progress;
   v.run.cancel = options.cancel;
@@ -638,13 +656,34 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
   // The claim reports the bound in every mode; strict with --dwell settle imposes it.
   const WorkspaceBox box = options.workspace.value_or(jointDomainBox(arm));
   const DwellBound dwell(plant, scenarios, box);
-  searchStep(arm, list, start, *bounds, box, dwell, cases, options, result, runner, say);
+  // A digital controller: candidates whose sampled loop is not stable with a margin at those rest
+  // points are infeasible, in both modes (tuner/sampled_gate.hpp).
+  std::shared_ptr<const SampledGate> gate;
+  if (arm.sampling.sampled()) {
+    gate = std::make_shared<const SampledGate>(dwell.linearizations(), arm.sampling);
+    cases.sampled_excess = [gate](const Candidate& c) { return gate->excess(c); };
+    say("sampled loop (" + samplingText(arm.sampling) + "): every candidate must have ρ_sampled ≤ " +
+        std::to_string(gate->largestRadius()) + " at " + std::to_string(gate->restPoints()) + " rest points");
+  }
+  searchStep(arm, list, start, *bounds, box, dwell, gate.get(), cases, options, result, runner, say);
   if (cancelled()) result.interrupted = "in stage 2 (the best candidate simulated so far is kept, unverified)";
   say("stage 2 (NLopt): worst simulated " +
       (result.stage2->score.worst_time ? std::to_string(*result.stage2->score.worst_time) + " s" : "not converged") +
       " after " + std::to_string(result.stage2->evaluations) + " candidates");
 
   splitAndCheck(arm, K_conditions, scenarios, options, result);
+  if (gate && result.interrupted.empty() && gate->excess(result.stage2->best) > 0.0) {
+    // No candidate the search reached is stable as sampled: nothing to verify or deploy.
+    result.feasible = false;
+    result.reason = "no gains found whose loop is stable as sampled (" + samplingText(arm.sampling) +
+                    "): the best has ρ_sampled " + std::to_string(gate->radius(result.stage2->best)) + " > " +
+                    std::to_string(gate->largestRadius()) + "; `ejtune check` gives the lowest stable rate" +
+                    (arm.drives.damping.isZero() && arm.drives.link_friction.isZero()
+                         ? "; the arm's joints have no damping, and an undamped elastic mode is damped only "
+                           "through the motor, which the sampled loop's lag can undo (joints.damping)"
+                         : "");
+    return finish(result);
+  }
   result.predicted = surrogate.predict(result.gains);
   result.tuned_peaks = predictedPeaks(cases, result.stage2->best, options.limits, "the tuned gains", say);
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "model/elastic_plant.hpp"
@@ -12,9 +13,14 @@
 
 namespace ejtune {
 
+struct Candidate;
+
 struct TuningCases {
   std::vector<const ElasticJointPlant*> plants;  ///< not owned; at least one
   std::vector<Scenario> scenarios;               ///< at least one
+  /// With a digital controller: how far a candidate's sampled loop is beyond its margin (0: within;
+  /// tuner/sampled_gate.hpp). Empty: no such constraint. A candidate beyond is not simulated.
+  std::function<double(const Candidate&)> sampled_excess;
 
   TuningCases(const ElasticJointPlant& plant, std::vector<Scenario> s) : plants{&plant}, scenarios(std::move(s)) {}
   TuningCases(std::vector<const ElasticJointPlant*> p, std::vector<Scenario> s)

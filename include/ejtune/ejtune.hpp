@@ -21,7 +21,7 @@
 #include "analysis/alpha.hpp"
 #include "analysis/check.hpp"
 #include "analysis/gain_set.hpp"
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/pd_controller.hpp"
 #include "analysis/pd_gravity_controller.hpp"
 #include "analysis/pid_controller.hpp"

@@ -46,6 +46,7 @@ void bindRegion(py::module_& m) {
         base.simulation.torque_limit = limits.torque;
         base.simulation.speed_limit = limits.speed;
         base.simulation.spring_torque_limit = limits.spring_torque;
+        base.simulation.sampling = base.arm.sampling;
         if (const auto model = kw.text("model"); model && *model == "complete") base.model = DriveModel::complete;
 
         RegionOptions o;

@@ -2,7 +2,7 @@
 // the result with the time series as numpy arrays.
 #include <filesystem>
 
-#include "analysis/iterative_controller.hpp"
+#include "controller/iterative_controller.hpp"
 #include "analysis/pd_controller.hpp"
 #include "analysis/pd_gravity_controller.hpp"
 #include "analysis/pid_controller.hpp"
@@ -91,6 +91,7 @@ void bindSimulate(py::module_& m) {
         o.torque_limit = limits.torque;
         o.speed_limit = limits.speed;
         o.spring_torque_limit = limits.spring_torque;
+        o.sampling = arm.sampling;  // the arm's controller: block (SPEC §2); rate 0: continuous time
         if (const auto name = kw.text("integrator")) {
           const auto integrator = parseIntegrator(*name);
           if (!integrator) kw.fail("integrator", "must be rkf78 or dop853, not '" + *name + "'");

@@ -124,6 +124,7 @@ void bindVerifyAndTune(py::module_& m) {
         o.progress = progressFrom(kw, callback, o.on_progress);
         o.run.tolerance = kw.number("tol", o.run.tolerance);
         o.run.limits = limitsFrom(kw, arm);
+        o.run.sampling = arm.sampling;
         o.run.max_horizon = kw.number("duration", kw.number("max_horizon", o.run.max_horizon));
         const DriveModel model = modelFrom(kw);
         const unsigned threads = threadsFrom(kw);

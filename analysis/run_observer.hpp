@@ -1,0 +1,157 @@
+// What a run tracks at the integrator's accepted steps, in continuous and sampled mode alike:
+// divergence, the peaks against the actuator limits, the time saturated, the band of the
+// convergence rule (SPEC §2), and the time series when asked for.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "analysis/simulator.hpp"
+
+namespace ejtune {
+
+using State = std::vector<double>;
+
+inline std::string formatTime(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", t);
+  return buf;
+}
+
+// Everything a run tracks at the integrator's accepted steps.
+class RunObserver {
+ public:
+  RunObserver(const ElasticJointPlant& plant, const Eigen::VectorXd& q_desired,
+           const SimulationOptions& options, SimulationResult& result)
+      : n_(plant.dof()), stiffness_(plant.stiffness()), q_desired_(q_desired), options_(options), result_(result) {
+    result_.peak_torque = Eigen::VectorXd::Zero(n_);
+    result_.peak_demanded_torque = Eigen::VectorXd::Zero(n_);
+    result_.peak_deflection = Eigen::VectorXd::Zero(n_);
+    result_.peak_speed = Eigen::VectorXd::Zero(n_);
+    result_.peak_spring_torque = Eigen::VectorXd::Zero(n_);
+    result_.saturated_time = Eigen::VectorXd::Zero(n_);
+    result_.limits = {options.torque_limit.size() == n_ ? options.torque_limit : Eigen::VectorXd(),
+                      options.speed_limit.size() == n_ ? options.speed_limit : Eigen::VectorXd(),
+                      options.spring_torque_limit.size() == n_ ? options.spring_torque_limit : Eigen::VectorXd()};
+    result_.series.dof = n_;
+  }
+
+  // Returns false when the state has run away.
+  bool observe(double t, const State& x, const double* demanded, const double* applied) {
+    for (int i = 0; i < 4 * n_; ++i) {
+      if (!std::isfinite(x[i])) return fail(t, "non-finite state");
+    }
+    for (int i = 2 * n_; i < 4 * n_; ++i)
+      if (std::abs(x[i]) > options_.runaway_speed) return fail(t, "speed beyond the runaway limit");
+    double err_inf = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      err_inf = std::max(err_inf, std::abs(x[i] - q_desired_[i]));
+      result_.peak_demanded_torque[i] = std::max(result_.peak_demanded_torque[i], std::abs(demanded[i]));
+      result_.peak_torque[i] = std::max(result_.peak_torque[i], std::abs(applied[i]));
+      result_.peak_deflection[i] = std::max(result_.peak_deflection[i], std::abs(x[n_ + i] - x[i]));
+      result_.peak_speed[i] = std::max(result_.peak_speed[i], std::abs(x[2 * n_ + i]));
+      result_.peak_spring_torque[i] =
+          std::max(result_.peak_spring_torque[i], std::abs(stiffness_[i] * (x[n_ + i] - x[i])));
+      if (!std::isfinite(demanded[i])) return fail(t, "non-finite torque");
+      // Saturated over the step that ends here when it is saturated at its end (the integrator's
+      // steps resolve the time to a step length).
+      const ActuatorLimits& limits = result_.limits;
+      if (limits.torque.size() && std::abs(demanded[i]) > limits.torque[i] && t > last_time_)
+        result_.saturated_time[i] += t - last_time_;
+      if (result_.limit_exceeded.empty()) {
+        const char* which = exceeded(limits.torque, std::abs(demanded[i]), i)            ? "torque"
+                            : exceeded(limits.speed, std::abs(x[2 * n_ + i]), i)         ? "speed"
+                            : exceeded(limits.spring_torque, result_.peak_spring_torque[i], i) ? "spring torque"
+                                                                                               : nullptr;
+        if (which) {
+          result_.limit_exceeded = std::string(which) + " limit of joint " + std::to_string(i + 1);
+          result_.limit_exceeded_time = t;
+        }
+      }
+    }
+    last_time_ = t;
+    if (err_inf > options_.tolerance)
+      settled_since_ = NAN;
+    else if (std::isnan(settled_since_))
+      settled_since_ = t;
+    if (options_.record_series) {
+      result_.series.time.push_back(t);
+      result_.series.state.push_back(Eigen::Map<const Eigen::VectorXd>(x.data(), 4 * n_));
+      result_.series.torque.push_back(Eigen::Map<const Eigen::VectorXd>(applied, n_));
+    }
+    return true;
+  }
+
+  bool fail(double t, const char* reason) {
+    result_.diverged = true;
+    result_.divergence_time = t;
+    result_.divergence_reason = reason;
+    return false;
+  }
+
+  double settledSince() const { return settled_since_; }
+
+ private:
+  // A relative margin of 1e-9 keeps a peak that sits on its limit (a saturated motor) inside it.
+  static bool exceeded(const Eigen::VectorXd& limit, double value, int i) {
+    return limit.size() && value > limit[i] * (1.0 + 1e-9);
+  }
+
+  int n_;
+  Eigen::VectorXd stiffness_;
+  double last_time_ = 0.0;
+  const Eigen::VectorXd& q_desired_;
+  const SimulationOptions& options_;
+  SimulationResult& result_;
+  double settled_since_ = NAN;
+};
+
+/// Whether the run must end before its next step: interrupted, out of steps or out of wall time
+/// (SPEC: every loop a user's number can make long has a budget); sets result.stop_reason.
+inline bool budgetSpent(const SimulationOptions& options, double t, std::chrono::steady_clock::time_point wall_start,
+                        SimulationResult& result) {
+  if (options.cancel && options.cancel->load()) {
+    result.stop_reason = "interrupted";
+    return true;
+  }
+  if (result.steps >= options.max_steps) {
+    // Not a blow-up: the run is cut short and reported as such (neither converged nor diverged).
+    result.stop_reason = "step budget reached at t = " + formatTime(t) + " s (" + std::to_string(options.max_steps) +
+                         " steps; a stiff or very long run)";
+    return true;
+  }
+  // The clock is read every 256 attempted steps: ~1 ms on the slowest plants.
+  if (std::isfinite(options.max_seconds) && ((result.steps + result.rejected_steps) & 255) == 0 &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() > options.max_seconds) {
+    result.stop_reason = "time budget of " + formatTime(options.max_seconds) + " s reached at t = " + formatTime(t) +
+                         " s (" + std::to_string(result.steps) + " steps)";
+    return true;
+  }
+  return false;
+}
+
+/// The end of a run: its final state, and converged when the band held for a whole settle window
+/// up to the horizon (or up to an early stop that asked for exactly that).
+inline void finishRun(const RunObserver& observer, const State& x, double t, const Eigen::VectorXd& q_desired,
+                      double settle_window, bool settled_early, const SimulationOptions& options,
+                      SimulationResult& result) {
+  const int n = static_cast<int>(q_desired.size());
+  const double time_eps = 1e-12 * std::max(1.0, options.duration);
+  result.final_time = t;
+  result.final_q = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+  result.final_theta = Eigen::Map<const Eigen::VectorXd>(x.data() + n, n);
+  result.final_error = (q_desired - result.final_q).norm();
+  result.torque_limited = options.torque_limit.size() == n &&
+                          (result.peak_demanded_torque.array() > options.torque_limit.array() * (1.0 + 1e-12)).any();
+  const double since = observer.settledSince();
+  if (!result.diverged && !std::isnan(since) && t - since >= settle_window - time_eps &&
+      (settled_early || t >= options.duration - time_eps)) {
+    result.converged = true;
+    result.convergence_time = since;
+  }
+}
+
+}  // namespace ejtune
