@@ -13,6 +13,16 @@ foreach(source ${test_sources})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# examples/deploy_loop.cpp (README "Deploying the gains"): the control loop a user writes around
+# the deployable controller, compiled as a downstream program would be (ejtune::ejtune) and run
+# on a 2R arm with a 1-kHz controller: block. It exits 0 only when the arm has converged.
+add_executable(deploy_loop ${PROJECT_SOURCE_DIR}/examples/deploy_loop.cpp)
+target_link_libraries(deploy_loop PRIVATE ejtune::ejtune)
+add_test(NAME example.deploy_loop
+         COMMAND deploy_loop ${CMAKE_CURRENT_SOURCE_DIR}/data/deploy-2r.yaml
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/deploy-2r-gains.yaml 0.5,-0.3 8)
+set_tests_properties(example.deploy_loop PROPERTIES FAIL_REGULAR_EXPRESSION "did not converge" TIMEOUT 120)
+
 # Scripted tests (whole-command checks, the independent Python reference).
 file(GLOB script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(script ${script_tests})

@@ -5,6 +5,8 @@
     a = ejtune.alpha(arm)                       # a.lower <= alpha <= a.upper
     run = ejtune.simulate(arm, kp=..., kd=..., beta=..., q0=..., qd=...)
     run.t, run.q                                # numpy, shapes (m,) and (m, n)
+    c = ejtune.Controller(qd, arm, gains="gains.yaml")   # the deployable controller (SPEC §10)
+    u = c.step(t, theta, q)                     # once per sample: the torque to command
 
 Every function mirrors a subcommand of the `ejtune` command line, its options as keyword
 arguments (the flag's name with _ for -); every result has attributes and to_dict() (the
@@ -23,6 +25,7 @@ from ._ejtune import (  # noqa: F401
     verify,
     tune,
     region,
+    Controller,
     loaded_plugins,
     __version__,
 )

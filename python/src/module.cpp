@@ -40,4 +40,5 @@ PYBIND11_MODULE(_ejtune, m) {
   python::bindSimulate(m);
   python::bindVerifyAndTune(m);
   python::bindRegion(m);
+  python::bindController(m);
 }

@@ -110,5 +110,6 @@ void bindCheck(py::module_& m);
 void bindSimulate(py::module_& m);
 void bindVerifyAndTune(py::module_& m);
 void bindRegion(py::module_& m);
+void bindController(py::module_& m);
 
 }  // namespace ejtune::python
