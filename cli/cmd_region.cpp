@@ -119,6 +119,10 @@ std::optional<double> baseValue(const RegionBase& base, const RegionAxis& a) {
     case RegionAxisName::payload:
       return base.arm.uncertainty.payload ? base.arm.uncertainty.payload->mass_upper : 0.0;
     case RegionAxisName::stiffness_tolerance: return base.arm.uncertainty.stiffness_tolerance;
+    case RegionAxisName::control_rate:
+      return base.simulation.sampling.sampled() ? std::optional(base.simulation.sampling.rate) : std::nullopt;
+    case RegionAxisName::delay:
+      return base.simulation.sampling.sampled() ? std::optional(double(base.simulation.sampling.delay)) : std::nullopt;
   }
   return std::nullopt;
 }
@@ -150,6 +154,9 @@ int run(const RegionFlags& f) {
   RegionOptions options;
   options.x = parseRegionAxis(f.x, "--x");
   options.y = parseRegionAxis(f.y, "--y");
+  for (const auto& [axis, flag] : {std::pair{options.x, "--x"}, std::pair{options.y, "--y"}})
+    if (axis.name == RegionAxisName::delay && !base.simulation.sampling.sampled())
+      throw InputError(flag, 0, flag, "a delay axis needs a digital controller (a controller: block or --control-rate)");
   options.resolution = f.resolution;
   options.coarse = f.coarse;
   if (const auto problem = options.problem()) throw flagError(*problem);  // RegionOptions' rules
@@ -336,7 +343,8 @@ const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
   addUncertaintyFlags(sub, flags->uncertainty);
   sub->add_option("--x", flags->x,
                   "x axis NAME:LO:HI, NAME one of stiffness_scale, kp_scale, kd_scale, beta, gamma, period, "
-                  "payload (kg: the payload up to it), stiffness_tolerance (r: K within ±r)")
+                  "payload (kg: the payload up to it), stiffness_tolerance (r: K within ±r), "
+                  "control_rate (Hz), delay (samples; needs a controller: block or --control-rate)")
       ->required();
   sub->add_option("--y", flags->y, "y axis NAME:LO:HI")->required();
   addGainFlags(sub, flags->gains, true);

@@ -27,6 +27,8 @@ const AxisInfo kAxes[] = {
     {RegionAxisName::period, "period", "timer period T [s]"},
     {RegionAxisName::payload, "payload", "payload up to m [kg]"},
     {RegionAxisName::stiffness_tolerance, "stiffness_tolerance", "stiffness tolerance r (K_i within ±r)"},
+    {RegionAxisName::control_rate, "control_rate", "control rate [Hz]"},
+    {RegionAxisName::delay, "delay", "delay [samples]"},
 };
 
 const AxisInfo& info(RegionAxisName name) {
@@ -51,6 +53,8 @@ void apply(RegionSetting& s, RegionAxisName name, double v) {
       break;
     }
     case RegionAxisName::stiffness_tolerance: s.uncertainty.stiffness_tolerance = v; break;
+    case RegionAxisName::control_rate: s.sampling.rate = v; break;
+    case RegionAxisName::delay: s.sampling.delay = static_cast<int>(std::lround(v)); break;
   }
 }
 
@@ -90,6 +94,11 @@ RegionAxis parseRegionAxis(const std::string& text, const std::string& flag) {
     for (double r : {axis.lo, axis.hi})
       if (const std::string problem = toleranceProblem(r); !problem.empty())
         throw InputError(flag, 0, flag, "stiffness_tolerance: " + problem);
+  } else if (axis.name == RegionAxisName::control_rate) {
+    if (!(axis.lo > 0.0) || axis.hi > kMaxRate) throw InputError(flag, 0, flag, "control_rate must be in (0, 1e6] Hz");
+  } else if (axis.name == RegionAxisName::delay) {
+    if (axis.lo < 0.0 || axis.hi > kMaxDelay)
+      throw InputError(flag, 0, flag, "delay must be in [0, " + std::to_string(kMaxDelay) + "] samples");
   } else if (!(axis.lo > 0.0)) {
     throw InputError(flag, 0, flag, key + " must be positive over the range");
   }
@@ -101,6 +110,7 @@ RegionSetting applyAxes(const RegionBase& base, const RegionAxis& x, double xv, 
   s.stiffness = base.arm.drives.stiffness;
   s.set = base.set;
   s.uncertainty = base.arm.uncertainty;
+  s.sampling = base.simulation.sampling;
   apply(s, x.name, xv);
   apply(s, y.name, yv);
   return s;

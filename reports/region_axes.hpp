@@ -5,6 +5,8 @@
 // end, 0 without one), `stiffness_tolerance` r makes each K_i ∈ [(1 − r) K_i, (1 + r) K_i]. A
 // point with an uncertainty is judged on its worst case: the conditions with its α (the sup over
 // the set) and its softest springs, ρ_local and the simulation on both corners of its set.
+// Two axes move the digital controller (SPEC §2): `control_rate` [Hz] and `delay` [samples,
+// rounded to the nearest whole one]; the simulation then runs sampled, the theory is unchanged.
 #pragma once
 
 #include <optional>
@@ -21,7 +23,8 @@
 
 namespace ejtune {
 
-enum class RegionAxisName { stiffness_scale, kp_scale, kd_scale, beta, gamma, period, payload, stiffness_tolerance };
+enum class RegionAxisName { stiffness_scale, kp_scale, kd_scale, beta, gamma, period, payload, stiffness_tolerance,
+                             control_rate, delay };
 
 struct RegionAxis {
   RegionAxisName name = RegionAxisName::stiffness_scale;
@@ -51,6 +54,7 @@ struct RegionSetting {
   Eigen::VectorXd stiffness;  ///< K (nominal)
   GainSet set;                ///< K_P, K_D, β, γ, trigger
   Uncertainty uncertainty;    ///< the base arm's, with the payload and stiffness_tolerance axes applied
+  Sampling sampling;          ///< the base's digital controller, with the control_rate and delay axes applied
 
   /// The springs the conditions use: the softest of the set, (1 − r_K) K.
   Eigen::VectorXd softestStiffness() const { return (1.0 - uncertainty.stiffness_tolerance) * stiffness; }

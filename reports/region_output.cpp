@@ -269,6 +269,7 @@ std::vector<RenderedFigure> writeRegionReport(const std::string& dir, const Regi
       const ElasticJointPlant plant(arm, base.model);
       SimulationOptions options = base.simulation;
       options.trigger = p.setting.set.trigger;
+      options.sampling = p.setting.sampling;
       options.record_series = true;
       // A figure's run: the figure shows what was simulated when the budget ended it (a horizon
       // of 1e308 s would otherwise hold the report for the region points' 120 s per run).

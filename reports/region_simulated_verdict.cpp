@@ -46,6 +46,7 @@ std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const R
     IterativeController controller = setting.set.controller(base.q_desired);
     SimulationOptions options = base.simulation;
     options.trigger = setting.set.trigger;
+    options.sampling = setting.sampling;
     options.record_series = true;  // for the tail error
     options.cancel = cancel;
     const SimulationResult run = simulate(plant, controller, plant.restingState(base.q_initial), base.q_desired, options);
