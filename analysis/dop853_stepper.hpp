@@ -32,6 +32,10 @@ class Dop853Stepper final : public AdaptiveStepper {
 
   bool tryStep(const OdeSystem& system, OdeState& x, double& t, double& dt) override;
   void restart(const OdeSystem& system, const OdeState& x, double t) override;
+  void resume(const OdeSystem&, const OdeState&, double) override {
+    have_first_stage_ = false;  // the stored first stage was for the old input
+    last_rejected_ = false;
+  }
 
   /// The longest step the current restart allows (infinite before the first restart).
   double stableStep() const { return stable_step_; }

@@ -46,6 +46,10 @@ class AdaptiveStepper {
   /// control at an update). Forgets whatever the last step carried over (a derivative reused
   /// first-same-as-last) and may look at the system there (dop853: its step limit).
   virtual void restart(const OdeSystem& system, const OdeState& x, double t) {}
+  /// After a jump of a held input (the sampled controller's torque at each sample): the solution
+  /// restarts there, but ∂f/∂x — what restart() measures for DOP853's step limit — is unchanged
+  /// (the plant is affine in u), so that is kept. Costs nothing; restart() costs 4N + 1 evaluations.
+  virtual void resume(const OdeSystem& system, const OdeState& x, double t) { restart(system, x, t); }
 };
 
 /// The stepper for integrator with per-component tolerances atol + rtol·|x_i|.

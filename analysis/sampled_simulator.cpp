@@ -109,7 +109,10 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
 
     // The interval to the next sample, the torque held.
     const double t_next = std::min(options.duration, static_cast<double>(k + 1) / sampling.rate);
-    stepper->restart(ode_system, x, t);
+    // The step limit is measured again where the state jumps in the law (start, updates), as in
+    // continuous time; at the other samples only the torque jumped.
+    if (k == 0 || controller.updated()) stepper->restart(ode_system, x, t);
+    else stepper->resume(ode_system, x, t);
     while (t < t_next - time_eps) {
       if ((stop = budgetSpent(options, t, wall_start, result))) break;
       double step = std::min({dt, t_next - t, options.max_step});

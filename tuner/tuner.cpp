@@ -235,7 +235,12 @@ Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const Sear
   // with a 19× smaller update error (bench/integrator_bench, README); on the seed arm 1.5×.
   s2.run.integrator = Integrator::dop853;
   s2.run.limits = options.limits;
-  s2.run.sampling = arm.sampling;  // the controller the robot runs (SPEC §2): every search run sees it
+  // The controller the robot runs (SPEC §2): every search run is sampled at its rate and delay. The
+  // search ranks on the noise-free sampled loop: each sample's noisy torque step excites the elastic
+  // modes and costs the integrator ~4× the steps (iiwa7-fri: 0.61 s against 0.15 s for 10 s), for
+  // a ranking that 1e-5 rad hardly moves. Verification runs the full controller, noise included.
+  s2.run.sampling = arm.sampling;
+  s2.run.sampling.position_noise = s2.run.sampling.quantization = 0.0;
   s2.run.stop_on_limit = options.limits.any();  // a candidate that breaks a limit is out: stop paying for it
   // Long enough for three settle windows of the longest period allowed.
   s2.run.max_horizon = std::min(options.max_horizon, std::max(options.stage2_max_horizon, 6.0 * bounds.period.upper));

@@ -50,4 +50,10 @@ assert j["sampling"]["rate"] == 500 and j["sampling"]["delay"] == 1, j.get("samp
 "$ejtune" simulate "$work/arm.yaml" "${run[@]}" --continuous --json | /usr/bin/python3 -c '
 import json, sys
 assert "sampling" not in json.load(sys.stdin)'
+# Gains tuned for one controller, run on another: simulate says so (and still runs).
+printf 'kp: 200\nkd: 150\nbeta: 0.3\ncontroller: continuous\n' > "$work/gains.yaml"
+"$ejtune" simulate "$work/arm.yaml" --gains "$work/gains.yaml" --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --duration 1 \
+  > /dev/null 2> "$work/err.txt"
+grep -q "warning: .*gains.yaml was tuned for continuous time, this run is 500 Hz" "$work/err.txt" \
+  || { echo "FAIL: no warning for gains tuned in continuous time"; cat "$work/err.txt"; exit 1; }
 echo "sampling_bad_input: ok"
