@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Issue 22's claim, checked outside ejtune: `ejtune tune` on the iiwa as a robot runs it
+# Issue 22's claims, checked outside ejtune. Gains tuned in continuous time on the bundled iiwa are
+# unstable as a 1-kHz loop with one sample of delay (check, and MuJoCo's sampled law agree); and
+# `ejtune tune` on the iiwa as a robot runs it
 # (arms/iiwa7-fri.yaml: the published limits, a 1-kHz loop with one sample of delay, differenced
 # velocity, 1e-5 rad encoder noise, 1e-6 rad resolution) returns gains that
 #   - `check` calls stable as sampled, and the gains file records the controller;
@@ -21,6 +23,14 @@ wall_ms=$(( ($(date +%s%N) - start) / 1000000 ))
 "$ejtune" check "$arm" --gains "$work/out/gains.yaml" --alpha 60 \
   --qd="$(/usr/bin/python3 -c 'import json,sys; print(",".join(map(repr, json.load(open(sys.argv[1]))["verification"]["per_scenario"][0]["qd"])))' "$work/tune.json")" \
   --json > "$work/check.json"
+
+# Today's gains, tuned in continuous time on the bundled (undamped) iiwa, as a 1-kHz loop with one
+# sample of delay: check calls them unstable and names the lowest stable rate; MuJoCo's sampled run
+# of them, from near rest, shows the error growing (checked below).
+"$ejtune" tune "$src/arms/iiwa7.yaml" --quiet --json --out "$work/continuous" > "$work/continuous.json" 2> /dev/null \
+  || { echo "FAIL: the continuous tune exited $?"; exit 1; }
+"$ejtune" check "$src/arms/iiwa7.yaml" --gains "$work/continuous/gains.yaml" --alpha 60 \
+  --qd=0.8,-0.4,0.5,-0.6,0.4,-0.5,0.3 --control-rate 1000 --delay 1 --json > "$work/check_continuous.json"
 
 /usr/bin/python3 - "$src" "$ejtune" "$arm" "$work" "$wall_ms" <<'PY'
 import json, sys
@@ -45,6 +55,17 @@ sampled = json.load(open(f"{work}/check.json"))["sampled"]
 assert sampled["stable"] and sampled["rho"] < 1, sampled
 print(f"check: ρ_sampled {sampled['rho']:.6f} at 1 kHz, delay 1 (stable); lowest stable rate "
       f"{sampled['min_rate']} Hz, largest stable delay {sampled['max_delay']}")
+
+old = json.load(open(f"{work}/check_continuous.json"))["sampled"]
+assert not old["stable"] and old["min_rate"] and old["min_rate"] > 1000, old
+undamped = MujocoReference(src, ejtune, f"{src}/arms/iiwa7.yaml")
+near = {"q0": [0.8, -0.4, 0.5, -0.6, 0.4, -0.5, 0.29], "qd": [0.8, -0.4, 0.5, -0.6, 0.4, -0.5, 0.3]}
+r = undamped.run(near["q0"], near["qd"], 20.0, f"{work}/continuous/gains.yaml",
+                 ["--control-rate", "1000", "--delay", "1", "--no-limits"])
+e = [u["error"] for u in r["updates"]]
+assert e[-1] > 3 * min(e[2:6]), ("MuJoCo: the continuous-time gains did not grow as sampled", e[:6], e[-3:])
+print(f"continuous-time gains at 1 kHz, delay 1: check ρ_sampled {old['rho']:.6f} (unstable), lowest stable "
+      f"rate {old['min_rate']:.0f} Hz; MuJoCo's error {min(e[2:6]):.2e} -> {e[-1]:.2e} over 20 s")
 
 ref = MujocoReference(src, ejtune, arm)
 outcomes = tune["verification"]["per_scenario"]
