@@ -43,7 +43,20 @@ Surrogate::Surrogate(const ElasticJointPlant& plant, const std::vector<Scenario>
   }
 }
 
+void Surrogate::setSampling(const Sampling& sampling) {
+  sampling_ = sampling;
+  if (sampling.sampled())
+    for (Case& c : cases_) c.held = zeroOrderHold(c.linear, sampling.period());
+}
+
+double Surrogate::decayRate(const Case& c, const SurrogateGains& g) const {
+  if (!sampling_.sampled()) return closedLoopModes(closedLoopMatrix(c.linear, g.kp_over_beta, g.kd)).decay_rate;
+  const double rho = spectralRadius(sampledLoopMatrix(c.held, g.kp_over_beta, g.kd, sampling_));
+  return rho > 0.0 ? -std::log(rho) * sampling_.rate : std::numeric_limits<double>::infinity();
+}
+
 double Surrogate::dwellTime(const Case& c, const SurrogateGains& g, double* rho, double* iterations) const {
+  if (sampling_.sampled() && !(decayRate(c, g) > 0.0)) return kUnstableTime;  // unstable as sampled
   const Eigen::MatrixXd M = dwellIterationMap(c.linear, g.kp_over_beta, g.kd, g.period, g.ramp);
   const Eigen::EigenSolver<Eigen::MatrixXd> solver(M, false);
   const double r = solver.eigenvalues().cwiseAbs().maxCoeff();
@@ -56,9 +69,9 @@ double Surrogate::dwellTime(const Case& c, const SurrogateGains& g, double* rho,
 }
 
 double Surrogate::settleTime(const Case& c, const SurrogateGains& g, double* rho, double* iterations) const {
-  const ClosedLoopModes modes = closedLoopModes(closedLoopMatrix(c.linear, g.kp_over_beta, g.kd));
-  if (!(modes.decay_rate > 0.0)) return kUnstableTime;
-  const double settle = modes.settlingTime(kSettleFactor);
+  const double sigma = decayRate(c, g);
+  if (!(sigma > 0.0)) return kUnstableTime;
+  const double settle = std::log(1.0 / kSettleFactor) / sigma;
   // ρ_local depends on K_P and β only through K_P/β: β = 1 stands for any split.
   const IterativeGains gains{g.kp_over_beta, g.kd, 1.0};
   const double r = rho_local_ ? rho_local_(gains, c.linear.q_desired) : 0.0;

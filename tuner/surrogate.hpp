@@ -22,6 +22,7 @@
 #include "model/arm.hpp"
 #include "model/elastic_plant.hpp"
 #include "analysis/linearization.hpp"
+#include "analysis/sampled_loop.hpp"
 #include "tuner/scenario_set.hpp"
 
 namespace ejtune {
@@ -62,6 +63,11 @@ class Surrogate {
 
   SurrogateKind kind() const { return kind_; }
 
+  /// With a digital controller (SPEC §2) the prediction sees the sampled loop: the settle model's
+  /// rate is the sampled one, σ = −ln ρ_sampled · rate (analysis/sampled_loop.hpp), and a loop
+  /// unstable as sampled is predicted unstable in both models.
+  void setSampling(const Sampling& sampling);
+
   /// The objective: smoothed worst-case predicted time [s]. Large, finite values where the
   /// linearized loop is unstable or the iteration does not contract.
   double objective(const SurrogateGains& gains) const;
@@ -82,7 +88,10 @@ class Surrogate {
     LinearizedPlant linear;
     Eigen::VectorXd z0;      // [ξ0, w0, d0] at the start of iteration 1
     double start_error;      // e_0 = ‖q_d − q_0‖∞
+    HeldPlant held;          // the plant over one sample, with a digital controller
   };
+  /// σ of the slowest mode [1/s]: continuous, or sampled; ≤ 0 when not stable.
+  double decayRate(const Case& c, const SurrogateGains& g) const;
   double dwellTime(const Case& c, const SurrogateGains& g, double* rho, double* iterations) const;
   double settleTime(const Case& c, const SurrogateGains& g, double* rho, double* iterations) const;
 
@@ -90,6 +99,7 @@ class Surrogate {
   double tolerance_;
   SurrogateKind kind_;
   RhoLocal rho_local_;
+  Sampling sampling_;
 };
 
 /// κ(ρ) = −ln ρ for ρ ≤ 0.99, continued with its tangent beyond and floored at 1e-4, so that a

@@ -645,6 +645,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
                       [&arm](const IterativeGains& gains, const Eigen::VectorXd& q_desired) {
                         return rhoLocal(arm, gains, q_desired);
                       });
+  surrogate.setSampling(arm.sampling);  // stage 1 predicts the sampled loop when the robot samples
   auto cancelled = [&] { return options.cancel && options.cancel->load(); };
   if (cancelled()) return result.interrupted = "before stage 1", finish(result);
   Candidate start = stage1Step(arm, K_conditions, *bounds, surrogate, options, result, say);
