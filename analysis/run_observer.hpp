@@ -3,12 +3,14 @@
 // convergence rule (SPEC §2), and the time series when asked for.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "analysis/integrator.hpp"
 #include "analysis/simulator.hpp"
 
 namespace ejtune {
@@ -108,6 +110,26 @@ class RunObserver {
   SimulationResult& result_;
   double settled_since_ = NAN;
 };
+
+enum class StepAttempt { accepted, rejected, underflow };
+
+/// One attempted step towards target, clipped to land on it, in both simulators: dt carries the
+/// stepper's suggestion (kept unless the step was shortened to land on an event), t snaps to the
+/// target it reached; a rejected step shrinks dt, below 1e-14 t it is an underflow.
+inline StepAttempt attemptStep(AdaptiveStepper& stepper, const OdeSystem& system, State& x, double& t, double& dt,
+                               double target, double max_step, double time_eps, SimulationResult& result) {
+  double step = std::min({dt, target - t, max_step});
+  const bool clipped = step < dt;
+  if (!stepper.tryStep(system, x, t, step)) {
+    ++result.rejected_steps;
+    dt = step;
+    return dt < 1e-14 * std::max(1.0, t) ? StepAttempt::underflow : StepAttempt::rejected;
+  }
+  ++result.steps;
+  dt = clipped ? std::max(dt, step) : step;
+  if (std::abs(t - target) <= time_eps) t = target;
+  return StepAttempt::accepted;
+}
 
 /// Whether the run must end before its next step: interrupted, out of steps or out of wall time
 /// (SPEC: every loop a user's number can make long has a budget); sets result.stop_reason.

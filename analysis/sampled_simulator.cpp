@@ -65,6 +65,39 @@ UpdateRecord updateRecord(double t, const State& x, const Eigen::VectorXd& q_des
   return record;
 }
 
+// The plant from t to the next sample t_next with the torque held (the system's), step by step,
+// observed after each. Returns whether the run ends here: a budget, a divergence, the band missed
+// past converge_by (cut_off), or converged early (settled_early).
+// demanded and applied are the held command's; last_good is scratch (kept to avoid an allocation a step).
+bool integrateInterval(AdaptiveStepper& stepper, const OdeSystem& system, State& x, State& last_good, double& t,
+                       double& dt, double t_next, const double* demanded, const double* applied, RunObserver& observer,
+                       std::chrono::steady_clock::time_point wall_start, bool& settled_early,
+                       const SimulationOptions& options, SimulationResult& result) {
+  const double time_eps = 1e-12 * std::max(1.0, options.duration);
+  const double window = settleWindow(options.trigger, true);
+  while (t < t_next - time_eps) {
+    if (budgetSpent(options, t, wall_start, result)) return true;
+    last_good = x;
+    const double t_last_good = t;
+    const StepAttempt attempt = attemptStep(stepper, system, x, t, dt, t_next, options.max_step, time_eps, result);
+    if (attempt == StepAttempt::underflow) {
+      observer.fail(t, "step size underflow");
+      return true;
+    }
+    if (attempt == StepAttempt::rejected) continue;
+    if (!observer.observe(t, x, demanded, applied)) {
+      x = last_good;  // Odeint accepts a step whose error estimate is NaN: keep the last finite state
+      t = t_last_good;
+      return true;
+    }
+    const double since = observer.settledSince();
+    if (t > options.converge_by && std::isnan(since)) return result.cut_off = true;
+    if (options.stop_when_converged && !std::isnan(since) && t - since >= window - time_eps)
+      return settled_early = true;
+  }
+  return false;
+}
+
 }  // namespace
 
 SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeController& controller,
@@ -89,7 +122,6 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
 
   const auto wall_start = std::chrono::steady_clock::now();
   const double time_eps = 1e-12 * std::max(1.0, options.duration);
-  const double window = settleWindow(options.trigger, true);
   double t = 0.0, dt = std::min(1e-4, sampling.period());
   bool settled_early = false, stop = false;
   for (long k = 0; !stop && t < options.duration - time_eps; ++k) {
@@ -113,44 +145,11 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
     // continuous time; at the other samples only the torque jumped.
     if (k == 0 || controller.updated()) stepper->restart(ode_system, x, t);
     else stepper->resume(ode_system, x, t);
-    while (t < t_next - time_eps) {
-      if ((stop = budgetSpent(options, t, wall_start, result))) break;
-      double step = std::min({dt, t_next - t, options.max_step});
-      const bool clipped = step < dt;
-      last_good = x;
-      const double t_last_good = t;
-      if (!stepper->tryStep(ode_system, x, t, step)) {
-        ++result.rejected_steps;
-        dt = step;
-        if (dt < 1e-14 * std::max(1.0, t)) {
-          observer.fail(t, "step size underflow");
-          stop = true;
-          break;
-        }
-        continue;
-      }
-      ++result.steps;
-      dt = clipped ? std::max(dt, step) : step;
-      if (std::abs(t - t_next) <= time_eps) t = t_next;
-      if (!observer.observe(t, x, line.demanded().data(), held->data())) {
-        x = last_good;  // Odeint accepts a step whose error estimate is NaN: keep the last finite state
-        t = t_last_good;
-        stop = true;
-        break;
-      }
-      const double since = observer.settledSince();
-      if (t > options.converge_by && std::isnan(since)) {
-        result.cut_off = stop = true;
-        break;
-      }
-      if (options.stop_when_converged && !std::isnan(since) && t - since >= window - time_eps) {
-        settled_early = stop = true;
-        break;
-      }
-    }
+    stop = integrateInterval(*stepper, ode_system, x, last_good, t, dt, t_next, line.demanded().data(), held->data(),
+                             observer, wall_start, settled_early, options, result);
     if (!stop) t = t_next;  // exactly the sample instant, not the sum of the steps
   }
-  finishRun(observer, x, t, q_desired, window, settled_early, options, result);
+  finishRun(observer, x, t, q_desired, settleWindow(options.trigger, true), settled_early, options, result);
   return result;
 }
 

@@ -77,20 +77,13 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
   while (t < options.duration - time_eps && !result.diverged) {
     if (budgetSpent(options, t, wall_start, result)) break;
     const double target = std::min(options.duration, next_timer);
-    double step = std::min({dt, target - t, options.max_step});
-    const bool clipped = step < dt;
     last_good = x;
     const double t_last_good = t;
-    if (!stepper->tryStep(ode_system, x, t, step)) {
-      ++result.rejected_steps;
-      dt = step;
-      if (dt < 1e-14 * std::max(1.0, t)) observer.fail(t, "step size underflow");
+    const StepAttempt attempt = attemptStep(*stepper, ode_system, x, t, dt, target, options.max_step, time_eps, result);
+    if (attempt != StepAttempt::accepted) {
+      if (attempt == StepAttempt::underflow) observer.fail(t, "step size underflow");
       continue;
     }
-    ++result.steps;
-    // Keep the controller's suggestion unless this step was shortened to land on an event.
-    dt = clipped ? std::max(dt, step) : step;
-    if (std::abs(t - target) <= time_eps) t = target;
     control(t, x.data());
     if (!observer.observe(t, x, demanded.data(), applied.data())) {
       // Odeint accepts a step whose error estimate is NaN; report the last finite state.
