@@ -26,9 +26,11 @@ struct Sampling {
   bool operator==(const Sampling&) const = default;
 };
 
-/// The largest delay accepted [samples]: a torque 1000 samples late is a broken interface, and the
-/// sampled-loop analysis carries one state per sample of delay.
-inline constexpr int kMaxDelay = 1000;
+/// The largest delay accepted [samples]. Torque interfaces deliver within 1-3 samples; and the
+/// sampled-loop analysis carries N states per sample of delay, so its eigenvalue solve grows as
+/// (5N + dN)³: at d = 20 on 7 joints a 175 × 175 matrix (~10 ms, 0.5 s for tune's 52 rest
+/// points a candidate); at the 1000 this was, a 7035 × 7035 one, minutes per candidate.
+inline constexpr int kMaxDelay = 20;
 /// The highest rate accepted [Hz]: beyond 1 MHz a robot's loop is continuous for every purpose.
 inline constexpr double kMaxRate = 1e6;
 

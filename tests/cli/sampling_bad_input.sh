@@ -34,6 +34,7 @@ expect2 "--control-rate" "$ejtune" simulate "$seed" "${run[@]}" --delay 2 --out 
 expect2 "--continuous"   "$ejtune" simulate "$seed" "${run[@]}" --continuous --control-rate 1000
 expect2 "--delay"        "$ejtune" verify "$seed" --kp 200 --kd 150 --beta 0.3 --random 2 --control-rate 1000 --delay 2.5
 expect2 "--control-rate" "$ejtune" tune "$seed" --control-rate -3 --out "$work/o"
+expect2 "--delay"        "$ejtune" check "$seed" --kp 200 --kd 150 --beta 0.3 --alpha 100 --control-rate 1000 --delay 21
 expect2 "--noise-seed"   "$ejtune" simulate "$seed" "${run[@]}" --control-rate 1000 --noise-seed x
 expect2 "--control-rate" "$ejtune" region "$seed" --x kp_scale:0.5:2 --y kd_scale:0.5:2 --kp 200 --kd 150 --beta 0.3 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --control-rate 5e6 --out "$work/o"
 expect2 "a delay axis" "$ejtune" region "$seed" --x control_rate:100:1000 --y delay:0:3 --kp 200 --kd 150 --beta 0.3 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --out "$work/o"
