@@ -22,19 +22,15 @@ wall_ms=$(( ($(date +%s%N) - start) / 1000000 ))
 
 /usr/bin/python3 - "$src" "$ejtune" "$arm" "$work" "$wall_ms" <<'PY'
 import json, math, sys
-import xml.etree.ElementTree as ET
 import numpy as np
 import yaml
 
 src, ejtune, arm, work, wall_ms = sys.argv[1:6]
 sys.path.insert(0, f"{src}/tests/cli/lib")
-from mujoco_check import MujocoReference
+from mujoco_check import MujocoReference, urdf_limits
 
 # The limits, from the URDF's text.
-urdf = ET.parse(f"{src}/arms/lbr_iiwa7.urdf").getroot()
-limits = [j.find("limit") for j in urdf.findall("joint") if j.get("type") == "revolute"]
-effort = np.array([float(l.get("effort")) for l in limits])
-speed = np.array([float(l.get("velocity")) for l in limits])
+effort, speed = urdf_limits(src)
 assert list(effort) == [176, 176, 110, 110, 110, 40, 40], effort
 
 tune = json.load(open(f"{work}/tune.json"))

@@ -19,6 +19,16 @@ import subprocess
 import yaml
 
 
+def urdf_limits(src):
+    """The iiwa's published effort [Nm] and velocity [rad/s] limits, read from the URDF's own text
+    (not through ejtune), in chain order."""
+    import xml.etree.ElementTree as ET
+    import numpy as np
+    urdf = ET.parse(f"{src}/arms/lbr_iiwa7.urdf").getroot()
+    limits = [j.find("limit") for j in urdf.findall("joint") if j.get("type") == "revolute"]
+    return (np.array([float(l.get("effort")) for l in limits]), np.array([float(l.get("velocity")) for l in limits]))
+
+
 def _vector(values):
     return ",".join(repr(float(x)) for x in values)
 
