@@ -21,6 +21,8 @@
 #include "analysis/alpha.hpp"
 #include "analysis/check.hpp"
 #include "analysis/gain_set.hpp"
+#include "analysis/identification.hpp"
+#include "analysis/pose_plan.hpp"
 #include "controller/iterative_controller.hpp"
 #include "analysis/pd_controller.hpp"
 #include "analysis/pd_gravity_controller.hpp"

@@ -26,6 +26,10 @@ from ._ejtune import (  # noqa: F401
     tune,
     region,
     Controller,
+    identify,
+    plan_rest_poses,
+    IdentificationResult,
+    PosePlan,
     loaded_plugins,
     __version__,
 )

@@ -41,4 +41,5 @@ PYBIND11_MODULE(_ejtune, m) {
   python::bindVerifyAndTune(m);
   python::bindRegion(m);
   python::bindController(m);
+  python::bindIdentify(m);
 }

@@ -57,6 +57,8 @@ class Keywords {
   const std::string& where() const { return where_; }
   /// The raw value of a keyword (a null handle when absent or None), without marking it used.
   py::handle peek(const std::string& name) const;
+  /// The same, marked used (a keyword whose value the caller converts itself).
+  py::handle take(const std::string& name) { return get(name); }
 
  private:
   py::handle get(const std::string& name);
@@ -111,5 +113,6 @@ void bindSimulate(py::module_& m);
 void bindVerifyAndTune(py::module_& m);
 void bindRegion(py::module_& m);
 void bindController(py::module_& m);
+void bindIdentify(py::module_& m);
 
 }  // namespace ejtune::python
