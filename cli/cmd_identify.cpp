@@ -45,12 +45,21 @@ bool payloadFlag(const std::string& text) {
   throw InputError("--payload", 0, "--payload", "must be fit or none, not '" + text + "'");
 }
 
+// Arm files have no key for the encoder offsets (the controller learns θ_d, so o never enters the
+// model): they go into the header, for the robot's own configuration.
+std::string offsetsLine(const IdentificationResult& result) {
+  std::string line = "Encoder offsets o = θ − q − u/K [rad]:";
+  for (size_t j = 0; j < result.offset.size(); ++j)
+    line += (j ? ", " : " ") + (result.offset[j].value ? formatNumber(*result.offset[j].value, 6) : std::string("undetermined"));
+  return line;
+}
+
 // The arm file the identification implies, checked by reading it back as an arm file would be.
 std::string identifiedArmText(const Arm& arm, const IdentificationResult& result, IdentifiedArm& identified) {
   identified = identifiedArm(arm, result);
   std::vector<std::string> header = {"Identified by ejtune identify from " + std::to_string(result.poses) +
                                          " rest poses: stiffness K and an uncertainty block from the 95 % intervals.",
-                                     "Source arm file: " + arm.source_file};
+                                     "Source arm file: " + arm.source_file, offsetsLine(result)};
   for (const auto& note : identified.notes) header.push_back(note + ".");
   const std::string text = rewriteArmFile(arm, identified.stiffness, identified.uncertainty, header);
   parseArmYaml(text, arm.source_file);  // throws if what we write would not load
