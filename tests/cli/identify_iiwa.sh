@@ -12,8 +12,8 @@
 #     single log's 17 intervals all hold with probability about 0.95^17 = 0.42 (6 of seeds 1-15
 #     do, seed 7 misses K3 by 2.7 standard errors), which is why (1) is one pinned log, the first
 #     seed, and (2) is the statistical check.
-#  3. The written arm.yaml is an arm file the other jobs take as it is: alpha, check and simulate
-#     run on it, and its stiffness and uncertainty block are the identified ones.
+#  3. The written arm.yaml is an arm file the other jobs take as it is: alpha, check, simulate and
+#     region run on it (tune too, README: 12 min, too long for the suite), and its stiffness and uncertainty block are the identified ones.
 #  4. Underdetermined data: poses that differ only in joint 1 leave every K undetermined (null,
 #     named), not a number.
 # Usage: identify_iiwa.sh EJTUNE SOURCE_DIR
@@ -106,7 +106,11 @@ if abs(lo - r["payload"]["mass"]["interval"][0]) > 1e-9 or abs(hi - r["payload"]
 for job in (["alpha", "--method", "sampling", "--samples", "500"],
             ["check", "--kp", "15000,15000,10000,10000,7500,5000,5000", "--kd", "600", "--beta", "0.3", "--no-global"],
             ["simulate", "--kp", "15000,15000,10000,10000,7500,5000,5000", "--kd", "600", "--beta", "0.3",
-             "--q0=0,0.3,0,-1.2,0,0.6,0", "--qd=0.5,0,0,-1,0,0.5,0", "--duration", "4"]):
+             "--q0=0,0.3,0,-1.2,0,0.6,0", "--qd=0.5,0,0,-1,0,0.5,0", "--duration", "4"],
+            ["region", "--x", "kp_scale:0.5:2", "--y", "kd_scale:0.5:2", "--kp", "620,500,210,250,165,112,121",
+             "--kd", "346,361,236,255,170,99,103", "--beta", "0.0227", "--q0=0,0.3,0,-1.2,0,0.6,0",
+             "--qd=0.5,0,0,-1,0,0.5,0", "--resolution", "4", "--coarse", "2", "--duration", "4",
+             "--out", f"{work}/region"]):
     run = subprocess.run([ejtune, job[0], f"{out_dir}/arm.yaml", *job[1:], "--json"], capture_output=True, text=True)
     if run.returncode != 0:
         failures.append(f"{job[0]} on the written arm.yaml exited {run.returncode}: {run.stderr.strip()[:200]}")
