@@ -155,26 +155,31 @@ add_dependencies(ejtune_model ejtune_urdfdom)
 ejtune_layer(ejtune_analysis analysis)
 ejtune_link(ejtune_analysis ejtune_model Boost::boost NLopt::nlopt Threads::Threads)
 
+# The parallel-execution layer (STYLE.md: shared machinery below the layers that use it): the
+# thread pool, the task executor and message passing among mpirun's ranks, for tuner/ and reports/.
+ejtune_layer(ejtune_parallel parallel)
+ejtune_link(ejtune_parallel ejtune_model Threads::Threads)
+
 ejtune_layer(ejtune_tuner tuner)
-ejtune_link(ejtune_tuner ejtune_analysis)
+ejtune_link(ejtune_tuner ejtune_analysis ejtune_parallel)
 target_compile_definitions(ejtune_tuner PRIVATE
   EJTUNE_IPOPT_PLUGIN_BUILD_PATH="$<TARGET_FILE:ejtune_ipopt>")
 add_dependencies(ejtune_tuner ejtune_ipopt)
 
 # MPI (issue 14): under `mpirun -n N`, region and verify share their simulations among N ranks
-# (tuner/task_executor.hpp). OpenMPI sits behind a plug-in that only a process started by mpirun
-# loads: linked, its libraries cost every ejtune process ~2.6 ms (tuner/message_passing.hpp).
+# (parallel/task_executor.hpp). OpenMPI sits behind a plug-in that only a process started by mpirun
+# loads: linked, its libraries cost every ejtune process ~2.6 ms (parallel/message_passing.hpp).
 find_package(MPI COMPONENTS CXX)
 option(EJTUNE_MPI "Share region and verify simulations among mpirun's ranks (OpenMPI)" ${MPI_CXX_FOUND})
 if(EJTUNE_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "EJTUNE_MPI is ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
   endif()
-  ejtune_plugin(ejtune_mpi tuner/mpi/mpi_plugin.cpp MPI::MPI_CXX)
+  ejtune_plugin(ejtune_mpi parallel/mpi/mpi_plugin.cpp MPI::MPI_CXX)
   target_compile_definitions(ejtune_mpi PRIVATE OMPI_SKIP_MPICXX)  # the C API alone
-  target_compile_definitions(ejtune_tuner PRIVATE EJTUNE_HAVE_MPI
+  target_compile_definitions(ejtune_parallel PRIVATE EJTUNE_HAVE_MPI
     EJTUNE_MPI_PLUGIN_BUILD_PATH="$<TARGET_FILE:ejtune_mpi>")
-  add_dependencies(ejtune_tuner ejtune_mpi)
+  add_dependencies(ejtune_parallel ejtune_mpi)
 endif()
 
 ejtune_layer(ejtune_reports reports)

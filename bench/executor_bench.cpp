@@ -1,4 +1,4 @@
-// The task executor (tuner/task_executor.hpp): what dealing a task costs, and how a batch of
+// The task executor (parallel/task_executor.hpp): what dealing a task costs, and how a batch of
 // simulations scales with threads and with MPI ranks. Alone it measures threads; under
 // `mpirun -n N executor_bench` the same benchmarks run on N ranks (label ranks=N), every rank in
 // step: the iteration counts are fixed, since each iteration is a collective batch.
@@ -19,7 +19,7 @@
 #include "analysis/simulator.hpp"
 #include "model/arm_file.hpp"
 #include "model/elastic_plant.hpp"
-#include "tuner/task_executor.hpp"
+#include "parallel/task_executor.hpp"
 
 namespace {
 

@@ -22,8 +22,8 @@
 #include "reports/region_journal.hpp"
 #include "reports/region_output.hpp"
 #include "reports/region_alpha.hpp"
-#include "tuner/task_executor.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/task_executor.hpp"
+#include "parallel/thread_pool.hpp"
 
 namespace ejtune::cli {
 namespace {
@@ -212,7 +212,7 @@ int run(const RegionFlags& f) {
   const nlohmann::json settings = settingsJson(base, options, alpha);
   const bool resuming = !f.resume.empty();
   // Under mpirun every rank runs this command; rank 0 alone reads the journal, writes files and
-  // shows progress, the others compute points (tuner/task_executor.hpp).
+  // shows progress, the others compute points (parallel/task_executor.hpp).
   ThreadPool pool(static_cast<unsigned>(options.threads));
   TaskExecutor executor(pool);
   const bool root = executor.root();

@@ -5,7 +5,7 @@
 #include "model/input_error.hpp"
 #include "reports/interrupt.hpp"
 #include "reports/reproduce.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/thread_pool.hpp"
 
 namespace ejtune::cli {
 namespace {

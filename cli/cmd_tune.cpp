@@ -12,8 +12,8 @@
 #include "model/output_file.hpp"
 #include "reports/interrupt.hpp"
 #include "tuner/run_request.hpp"
-#include "tuner/task_executor.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/task_executor.hpp"
+#include "parallel/thread_pool.hpp"
 #include "tuner/time_budget.hpp"
 #include "tuner/tuner.hpp"
 

@@ -8,8 +8,8 @@
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
-#include "tuner/task_executor.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/task_executor.hpp"
+#include "parallel/thread_pool.hpp"
 #include "tuner/plant_verification.hpp"
 #include "tuner/verification.hpp"
 #include "tuner/workspace_summary.hpp"
@@ -63,7 +63,7 @@ int run(const VerifyFlags& f) {
   options.run.max_horizon = positiveScalarFlag(f.max_horizon, "--duration", options.run.max_horizon);
   if (const auto problem = options.problem()) throw flagError(*problem);  // VerificationOptions' rules
   const ElasticJointPlant plant(arm, parseDriveModel(f.model));
-  // Under mpirun every rank runs this command and shares the scenarios (tuner/task_executor.hpp);
+  // Under mpirun every rank runs this command and shares the scenarios (parallel/task_executor.hpp);
   // rank 0 alone writes files and prints.
   ThreadPool pool(clampThreads(f.threads > 0 ? f.threads : threadsPerRank(), "--threads"));
   TaskExecutor executor(pool);

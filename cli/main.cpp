@@ -11,7 +11,7 @@
 #include "cli/subcommand.hpp"
 #include "model/input_error.hpp"
 #include "model/output_file.hpp"
-#include "tuner/task_executor.hpp"
+#include "parallel/task_executor.hpp"
 
 namespace ejtune::cli {
 std::vector<Subcommand>& subcommands() {

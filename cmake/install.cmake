@@ -5,10 +5,10 @@
 # and includes <ejtune/ejtune.hpp>.
 #
 #   P/bin/ejtune
-#   P/<libdir>/libejtune_{model,analysis,tuner,reports}.a
+#   P/<libdir>/libejtune_{model,analysis,parallel,tuner,reports}.a
 #   P/<libdir>/ejtune/libejtune_{urdfdom,ipopt}.so           the plug-ins (model/plugin.hpp)
 #   P/include/ejtune/ejtune.hpp, version.hpp                 the umbrella header, the version
-#   P/include/ejtune/{controller,model,analysis,tuner,reports}/*.hpp    the layers' headers
+#   P/include/ejtune/{controller,model,analysis,parallel,tuner,reports}/*.hpp    the layers' headers
 #   P/<libdir>/cmake/ejtune/ejtuneConfig.cmake (+ Version, Targets, plugin_directory.cpp)
 #
 # Include paths: P/include for <ejtune/...>, and P/include/ejtune, because the headers include
@@ -20,13 +20,13 @@ include(CMakePackageConfigHelpers)
 set(EJTUNE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ejtune)
 
 install(TARGETS ejtune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS ejtune_controller ejtune_model ejtune_analysis ejtune_tuner ejtune_reports ejtune_library
+install(TARGETS ejtune_controller ejtune_model ejtune_analysis ejtune_parallel ejtune_tuner ejtune_reports ejtune_library
         EXPORT ejtuneTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS ejtune_urdfdom ejtune_ipopt LIBRARY DESTINATION ${EJTUNE_PLUGIN_INSTALL_SUBDIR})
 
-foreach(layer controller model analysis tuner reports)
+foreach(layer controller model analysis parallel tuner reports)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ejtune/${layer}
           FILES_MATCHING PATTERN "*.hpp")
 endforeach()

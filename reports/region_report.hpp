@@ -19,7 +19,7 @@
 #include "reports/region_geometry.hpp"
 #include "reports/region_sampler.hpp"
 #include "reports/region_verdicts.hpp"
-#include "tuner/task_executor.hpp"
+#include "parallel/task_executor.hpp"
 
 namespace ejtune {
 

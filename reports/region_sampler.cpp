@@ -7,7 +7,7 @@
 #include <set>
 
 #include "reports/region_geometry.hpp"
-#include "tuner/task_executor.hpp"
+#include "parallel/task_executor.hpp"
 
 namespace ejtune {
 namespace {

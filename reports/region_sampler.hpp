@@ -56,7 +56,7 @@ using PointEvaluator = std::function<std::optional<Margins>(LatticeIndex)>;
 /// Evaluates a whole round: the margins of each point in order (nullopt: not evaluated), calling
 /// `finished(k, margins)` (serialized) as point k finishes, and setting `interrupted` when the
 /// round was cut short (then no further round runs). E.g. on the ranks of an MPI run
-/// (tuner/task_executor.hpp), where each rank must see every round alike.
+/// (parallel/task_executor.hpp), where each rank must see every round alike.
 using RoundEvaluator = std::function<std::vector<std::optional<Margins>>(
     const std::vector<LatticeIndex>& points, const std::function<void(std::size_t, const Margins&)>& finished,
     bool& interrupted)>;

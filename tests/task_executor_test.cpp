@@ -1,4 +1,4 @@
-// The task executor (tuner/task_executor.hpp): results in task order whatever the threads, each
+// The task executor (parallel/task_executor.hpp): results in task order whatever the threads, each
 // result handed to on_result once, a task's exception ends its batch, cancel stops the dealing;
 // and under mpirun (the test starts itself with `mpirun -n 3`) every rank gets the same results,
 // on_result runs on rank 0 alone, and a task failing on rank 2 is reported on every rank as
@@ -21,7 +21,7 @@
 #include "model/arm_file.hpp"
 #include "tuner/run_request.hpp"
 #include "tuner/verification.hpp"
-#include "tuner/task_executor.hpp"
+#include "parallel/task_executor.hpp"
 
 namespace ejtune {
 namespace {

@@ -14,8 +14,8 @@
 #include "analysis/gain_set.hpp"
 #include "model/elastic_plant.hpp"
 #include "tuner/scenario_run.hpp"
-#include "tuner/task_executor.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/task_executor.hpp"
+#include "parallel/thread_pool.hpp"
 #include "tuner/tuning_cases.hpp"
 
 namespace ejtune {

@@ -17,7 +17,7 @@
 #include "analysis/gain_set.hpp"
 #include "model/elastic_plant.hpp"
 #include "tuner/scenario_run.hpp"
-#include "tuner/task_executor.hpp"
+#include "parallel/task_executor.hpp"
 
 namespace ejtune {
 

@@ -11,8 +11,8 @@
 
 #include "model/option_problem.hpp"
 #include "tuner/scenario_run.hpp"
-#include "tuner/task_executor.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/task_executor.hpp"
+#include "parallel/thread_pool.hpp"
 
 namespace ejtune {
 

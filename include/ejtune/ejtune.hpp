@@ -31,7 +31,7 @@
 
 #include "tuner/plant_verification.hpp"
 #include "tuner/scenario_set.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/thread_pool.hpp"
 #include "tuner/tuner.hpp"
 #include "tuner/verification.hpp"
 

@@ -3,7 +3,7 @@
 #include <thread>
 
 #include "tuner/plant_verification.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/thread_pool.hpp"
 #include "tuner/time_budget.hpp"
 #include "tuner/tuner.hpp"
 #include "tuner/verification.hpp"

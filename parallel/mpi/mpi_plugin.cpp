@@ -1,11 +1,11 @@
-// The OpenMPI side of tuner/message_passing.hpp, a plug-in (model/plugin.hpp): MPI's C API, from
+// The OpenMPI side of parallel/message_passing.hpp, a plug-in (model/plugin.hpp): MPI's C API, from
 // one thread (MPI_THREAD_FUNNELED), point-to-point messages of bytes on MPI_COMM_WORLD.
 #include <mpi.h>
 
 #include <climits>
 #include <string>
 
-#include "tuner/message_passing.hpp"
+#include "parallel/message_passing.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "tuner/message_passing.hpp"
+#include "parallel/message_passing.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -2,7 +2,7 @@
 // task executor needs, behind the plug-in boundary of model/plugin.hpp. OpenMPI's libraries cost
 // a process that never uses them ~2.6 ms of loading (hyperfine: a main() linked with libmpi,
 // 4.0 ms, against 1.4 ms), and MPI_Init without mpirun (singleton mode) ~360 ms, because it
-// starts a runtime daemon — against a ~10-ms `simulate`. So the plug-in (tuner/mpi/) is loaded,
+// starts a runtime daemon — against a ~10-ms `simulate`. So the plug-in (parallel/mpi/) is loaded,
 // and MPI initialised, only when mpirun (or another PMIx launcher) started this process.
 //
 // Only the thread that called startMessagePassing calls into it (MPI_THREAD_FUNNELED): worker

@@ -1,4 +1,4 @@
-#include "tuner/task_executor.hpp"
+#include "parallel/task_executor.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,6 +1,6 @@
 // One executor for "many independent simulations" (issue 14): `region`'s points, `verify`'s
 // scenarios × plants, tune's verification. Tasks 0..count−1 are dealt out across the ranks of an
-// MPI run (tuner/message_passing.hpp) and, inside each rank, across a ThreadPool's threads, to
+// MPI run (parallel/message_passing.hpp) and, inside each rank, across a ThreadPool's threads, to
 // whoever is free next (a simulation costs milliseconds to seconds, so static shares would leave
 // ranks idle); rank 0 gathers each result as it arrives (for a journal: a run killed mid-way loses
 // no finished task) and at the end every rank has every result in task order. So the output is
@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "tuner/message_passing.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/message_passing.hpp"
+#include "parallel/thread_pool.hpp"
 
 namespace ejtune {
 

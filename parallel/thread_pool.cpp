@@ -1,4 +1,4 @@
-#include "tuner/thread_pool.hpp"
+#include "parallel/thread_pool.hpp"
 
 #include <iostream>
 
