@@ -73,9 +73,7 @@ GainSet readGainSet(const std::string& path, int n) {
     if (!root["trigger"].IsScalar())
       throw InputError(path, root["trigger"].Mark().line + 1, "trigger", "must be timer, velocity or either");
     const std::string kind = root["trigger"].Scalar();
-    if (kind == "timer") set.trigger.kind = UpdateTrigger::Kind::timer;
-    else if (kind == "velocity") set.trigger.kind = UpdateTrigger::Kind::velocity;
-    else if (kind == "either") set.trigger.kind = UpdateTrigger::Kind::either;
+    if (const auto named = triggerKindNamed(kind)) set.trigger.kind = *named;
     else throw InputError(path, root["trigger"].Mark().line + 1, "trigger", "must be timer, velocity or either");
   }
   auto optional = [&](const char* key, double& target) {

@@ -206,10 +206,8 @@ double parseAlphaFlag(const std::string& text) {
 }
 
 UpdateTrigger::Kind parseTriggerKind(const std::string& text) {
-  if (text == "timer") return UpdateTrigger::Kind::timer;
-  if (text == "velocity") return UpdateTrigger::Kind::velocity;
-  if (text == "either") return UpdateTrigger::Kind::either;
-  throw InputError("--trigger", 0, "--trigger", "must be timer, velocity or either, not '" + text + "'");
+  if (const auto kind = triggerKindNamed(text)) return *kind;
+  throw InputError("--trigger", 0, "--trigger", std::string("must be ") + kTriggerNames + ", not '" + text + "'");
 }
 
 void addGainFlags(CLI::App* sub, GainFlags& flags, bool with_trigger) {
@@ -269,8 +267,7 @@ void addRunFlags(CLI::App* sub, RunFlags& flags) {
 }
 
 DriveModel parseDriveModel(const std::string& text) {
-  if (text == "reduced") return DriveModel::reduced;
-  if (text == "complete") return DriveModel::complete;
+  if (const auto model = driveModelNamed(text)) return *model;
   throw InputError("--model", 0, "--model", "must be reduced or complete, not '" + text + "'");
 }
 

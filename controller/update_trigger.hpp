@@ -1,6 +1,7 @@
 // When an iteration of the learning scheme ends (SPEC §2).
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace ejtune {
@@ -33,5 +34,14 @@ inline std::string toString(UpdateTrigger::Kind kind) {
   }
   return "timer";
 }
+
+/// The one parser of a trigger's name ("timer", "velocity", "either"), for the command line, gains
+/// files and Python alike; nothing for any other text.
+inline std::optional<UpdateTrigger::Kind> triggerKindNamed(const std::string& name) {
+  for (auto kind : {UpdateTrigger::Kind::timer, UpdateTrigger::Kind::velocity, UpdateTrigger::Kind::either})
+    if (name == toString(kind)) return kind;
+  return std::nullopt;
+}
+inline constexpr const char* kTriggerNames = "timer, velocity or either";
 
 }  // namespace ejtune

@@ -10,12 +10,23 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "model/arm.hpp"
 
 namespace ejtune {
 
 enum class DriveModel { reduced, complete };
+
+/// "reduced" / "complete".
+inline std::string toString(DriveModel model) { return model == DriveModel::complete ? "complete" : "reduced"; }
+/// The one parser of a drive model's name (command line, Python); nothing for any other text.
+inline std::optional<DriveModel> driveModelNamed(const std::string& name) {
+  if (name == "reduced") return DriveModel::reduced;
+  if (name == "complete") return DriveModel::complete;
+  return std::nullopt;
+}
 
 class ElasticJointPlant {
  public:

@@ -47,7 +47,10 @@ void bindRegion(py::module_& m) {
         base.simulation.speed_limit = limits.speed;
         base.simulation.spring_torque_limit = limits.spring_torque;
         base.simulation.sampling = base.arm.sampling;
-        if (const auto model = kw.text("model"); model && *model == "complete") base.model = DriveModel::complete;
+        if (const auto model = kw.text("model")) {  // an unknown name was taken as "reduced" (issue 23)
+          if (const auto named = driveModelNamed(*model)) base.model = *named;
+          else kw.fail("model", "must be reduced or complete, not '" + *model + "'");
+        }
 
         RegionOptions o;
         const auto x = kw.text("x"), y = kw.text("y");

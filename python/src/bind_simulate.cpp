@@ -105,8 +105,8 @@ void bindSimulate(py::module_& m) {
         if ((ki.array() < 0).any()) kw.fail("ki", "K_I must be non-negative");
         DriveModel model = DriveModel::reduced;
         if (const auto name = kw.text("model")) {
-          if (*name == "complete") model = DriveModel::complete;
-          else if (*name != "reduced") kw.fail("model", "must be reduced or complete, not '" + *name + "'");
+          if (const auto named = driveModelNamed(*name)) model = *named;
+          else kw.fail("model", "must be reduced or complete, not '" + *name + "'");
         }
         const std::string kind = kw.text("controller").value_or("iterative");
         const auto out = kw.text("out");

@@ -33,8 +33,8 @@ ActuatorLimits limitsFrom(Keywords& kw, const Arm& arm) {
 
 DriveModel modelFrom(Keywords& kw) {
   const std::string name = kw.text("model").value_or("reduced");
-  if (name == "complete") return DriveModel::complete;
-  if (name != "reduced") kw.fail("model", "must be reduced or complete, not '" + name + "'");
+  if (const auto model = driveModelNamed(name)) return *model;
+  kw.fail("model", "must be reduced or complete, not '" + name + "'");
   return DriveModel::reduced;
 }
 
@@ -181,9 +181,8 @@ void bindVerifyAndTune(py::module_& m) {
         if (mode == "relaxed") o.mode = TuneMode::relaxed;
         else if (mode != "strict") kw.fail("mode", "must be strict or relaxed, not '" + mode + "'");
         if (const auto trigger = kw.text("trigger")) {
-          if (*trigger == "velocity") o.trigger = UpdateTrigger::Kind::velocity;
-          else if (*trigger == "either") o.trigger = UpdateTrigger::Kind::either;
-          else if (*trigger != "timer") kw.fail("trigger", "must be timer, velocity or either, not '" + *trigger + "'");
+          if (const auto named = triggerKindNamed(*trigger)) o.trigger = *named;
+          else kw.fail("trigger", std::string("must be ") + kTriggerNames + ", not '" + *trigger + "'");
         }
         if (const auto s = kw.text("surrogate")) {
           if (*s == "settle") o.surrogate = SurrogateKind::settle;

@@ -160,10 +160,8 @@ GainSet gainSetFrom(Keywords& kw, int n, bool with_trigger) {
   if (const auto gamma = kw.number("gamma")) set.gamma = *gamma;
   if (with_trigger) {
     if (const auto kind = kw.text("trigger")) {
-      if (*kind == "timer") set.trigger.kind = UpdateTrigger::Kind::timer;
-      else if (*kind == "velocity") set.trigger.kind = UpdateTrigger::Kind::velocity;
-      else if (*kind == "either") set.trigger.kind = UpdateTrigger::Kind::either;
-      else kw.fail("trigger", "must be timer, velocity or either, not '" + *kind + "'");
+      if (const auto named = triggerKindNamed(*kind)) set.trigger.kind = *named;
+      else kw.fail("trigger", std::string("must be ") + kTriggerNames + ", not '" + *kind + "'");
     }
     set.trigger.period = kw.number("period", set.trigger.period);
     set.trigger.threshold = kw.number("threshold", set.trigger.threshold);

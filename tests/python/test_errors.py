@@ -66,3 +66,16 @@ def test_options_problems_name_their_keyword(ejtune, seed_arm):
     with pytest.raises(ejtune.InputError) as caught:
         ejtune.alpha(seed_arm, max_seconds=-1)
     assert caught.value.field == "max_seconds"
+
+
+def test_one_parser_per_name(ejtune, seed_arm, tmp_path):
+    """The drive model and the trigger are parsed by one function each (issue 23): region took any
+    unknown model name as "reduced"; every call now refuses it alike."""
+    run = dict(kp=[600, 500, 400], kd=[200, 200, 200], beta=0.47, q0="-pi/2,0,0", qd="pi/4,0,pi/2")
+    with pytest.raises(ejtune.InputError, match="model"):
+        ejtune.region(seed_arm, x="kp_scale:0.5:2", y="kd_scale:0.5:2", out=str(tmp_path / "r"), model="reduce", **run)
+    with pytest.raises(ejtune.InputError, match="model"):
+        ejtune.simulate(seed_arm, model="Complete", **run)
+    with pytest.raises(ejtune.InputError, match="trigger"):
+        ejtune.simulate(seed_arm, trigger="Timer", **run)
+    assert not (tmp_path / "r").exists()
