@@ -14,7 +14,7 @@ seconds="${FUZZ_SECONDS:-60}"
 log="$build/fuzz-build.log"
 mkdir -p "$build"
 targets=("$@")
-[[ ${#targets[@]} -gt 0 ]] || targets=(arm_file_fuzzer urdf_fuzzer expression_fuzzer)
+[[ ${#targets[@]} -gt 0 ]] || targets=(arm_file_fuzzer urdf_fuzzer expression_fuzzer rest_log_fuzzer)
 
 CXX="${CXX:-clang++}" cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEJTUNE_FUZZ=ON \
   -DEJTUNE_BUILD_TESTS=OFF -DEJTUNE_BUILD_BENCH=OFF -DEJTUNE_PYTHON=OFF -DEJTUNE_MPI=OFF > "$log" 2>&1 ||
@@ -47,6 +47,9 @@ for t in "${targets[@]}"; do
         [[ -n "$line" ]] && printf '%s' "$line" > "${seeds[0]}/line-$((n += 1))"
       done < "$root/tests/fuzz/expressions.txt"
       dict="$root/tests/fuzz/expression.dict" ;;
+    rest_log_fuzzer)
+      seeds=("$root/tests/fuzz/rest_logs")
+      dict="$root/tests/fuzz/rest_log.dict" ;;
     *) echo "fuzz: unknown target $t" >&2; exit 2 ;;
   esac
   echo "fuzz: $t for $seconds s (corpus $corpus)" >&2

@@ -19,9 +19,11 @@
 #include <random>
 #include <sstream>
 
+#include "analysis/identification.hpp"
 #include "model/arm_file.hpp"
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
+#include "model/rest_log.hpp"
 #include "model/urdf_chain.hpp"
 
 namespace ejtune {
@@ -223,6 +225,32 @@ std::vector<std::string> words(const std::string& line) {
   std::vector<std::string> out;
   for (std::string w; in >> w;) out.push_back(w);
   return out;
+}
+
+TEST(FuzzMutation, RestLogsGiveAFitOrRaiseInputError) {
+  // identify's log reader and fit (issue 24): a mutated log is read and fitted, or refused naming it.
+  const auto seeds = corpus(kCorpus / "rest_logs", ".csv");
+  ASSERT_GE(seeds.size(), 2u);
+  const Arm arm = loadArmFile(EJTUNE_SOURCE_DIR "/arms/planar-2r.yaml");
+  std::mt19937_64 rng(fuzzSeed());
+  int fitted = 0, refused = 0;
+  for (int k = 0, cases = scaled(2000); k < cases; ++k) {
+    const std::string text = mutated(seeds[rng() % seeds.size()], rng);
+    try {
+      const RestLog log = parseRestLog(text, "fuzz.csv", 2);
+      EXPECT_FALSE(identify(arm, log).toJson().dump().empty());
+      ++fitted;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("fuzz.csv"), std::string::npos) << e.what();
+      ++refused;
+    } catch (const std::exception& e) {
+      keepFailure("rest-log", k, text);
+      ADD_FAILURE() << "case " << k << ": not an InputError: " << e.what();
+    }
+  }
+  std::cout << "rest logs: " << fitted << " fitted, " << refused << " refused\n";
+  EXPECT_GT(refused, 0);
+  EXPECT_GT(fitted, 0);
 }
 
 TEST(FuzzMutation, CommandLineExitsZeroOrTwoWithOneJsonObject) {
