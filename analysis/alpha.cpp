@@ -78,7 +78,7 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
 
   if (sampling) {
     const SamplingOutcome s = sampleAlpha(objective, domain, options.samples, options.seed, options.sampler,
-                                          std::max(options.polish_starts, 1), options.max_seconds, options.progress,
+                                          std::max(options.polish_starts, 1), options.max_seconds, options.progressSink(),
                                           options.cancel);
     best = s.best;
     starts = s.leaders;
@@ -111,7 +111,7 @@ AlphaResult computeAlpha(const Arm& arm, const AlphaOptions& options) {
       budget.relative_gap = options.relative_gap;
       budget.max_boxes = options.max_boxes;
       budget.max_seconds = std::max(0.0, options.max_seconds - elapsed());
-      budget.progress = options.progress;
+      budget.progress = options.progressSink();
       budget.cancel = options.cancel;
       const CertifiedOutcome c = certifyAlpha(objective, domain, *bound, best, budget);
       best = c.best;

@@ -21,6 +21,7 @@
 
 #include "model/arm.hpp"
 #include "model/option_problem.hpp"
+#include "model/progress_line.hpp"
 
 namespace ejtune {
 
@@ -40,7 +41,10 @@ struct AlphaOptions {
   double relative_gap = 1e-9; ///< certified: stop when upper − lower ≤ relative_gap · lower
   long max_boxes = 2'000'000; ///< certified: branch-and-bound budget
   double max_seconds = 8.0;   ///< overall time budget: the bracket found by then is reported, with stop_reason saying so
-  bool progress = false;      ///< progress lines on stderr (from 1 s into a run, then every second)
+  /// Progress lines (from 1 s into a run, then every second) to on_progress; none without it.
+  bool progress = false;
+  /// With progress: receives each line ("alpha: certified: 3 s, ..."), from the calling thread.
+  ProgressLine on_progress;
   BoxBound box_bound = BoxBound::automatic;
   int polish_starts = 8;      ///< optimization: local polishes from the best samples
   /// An arm with an uncertain payload or link masses: α is the sup over q and those parameters
@@ -52,6 +56,8 @@ struct AlphaOptions {
 
   /// The first option out of its domain (alpha_options.cpp), named with its flag.
   std::optional<OptionProblem> problem() const;
+  /// Where the progress lines go: on_progress when progress is set, else nowhere.
+  ProgressLine progressSink() const { return progress ? on_progress : ProgressLine{}; }
   /// Throws InputError("AlphaOptions", 0, member, message) for problem().
   void validate() const { throwIfProblem(problem(), "AlphaOptions"); }
 };

@@ -192,9 +192,9 @@ CertifiedOutcome certifyAlpha(const AlphaObjective& objective, const AlphaDomain
         break;
       }
       if (budget.progress && t >= next_report) {
-        std::fprintf(stderr, "alpha: certified: %.0f s, %ld boxes (%ld open), [%.10g, %.10g], gap %.2e\n",
-                     t, out.boxes, open.size(), out.best.value, out.upper,
-                     (out.upper - out.best.value) / out.best.value);
+        budget.progress(formatLine("alpha: certified: %.0f s, %ld boxes (%ld open), [%.10g, %.10g], gap %.2e",
+                                   t, out.boxes, open.size(), out.best.value, out.upper,
+                                   (out.upper - out.best.value) / out.best.value));
         next_report = t + 1.0;
       }
     }

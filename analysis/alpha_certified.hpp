@@ -54,7 +54,7 @@ struct CertifiedBudget {
   double relative_gap = 1e-9;
   long max_boxes = 2'000'000;
   double max_seconds = 60.0;
-  bool progress = false;
+  ProgressLine progress;  ///< set: a line a second from 1 s on
   const std::atomic<bool>* cancel = nullptr;  ///< set: stop at the next check ("interrupted")
 };
 

@@ -34,7 +34,7 @@ void offer(std::vector<AlphaPoint>& leaders, int keep, double value, const Eigen
 
 SamplingOutcome sampleAlpha(const AlphaObjective& objective, const AlphaDomain& domain, long samples,
                             std::uint64_t seed, AlphaOptions::Sampler sampler, int keep,
-                            double max_seconds, bool progress, const std::atomic<bool>* cancel) {
+                            double max_seconds, const ProgressLine& progress, const std::atomic<bool>* cancel) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   double next_report = 1.0;
@@ -53,8 +53,8 @@ SamplingOutcome sampleAlpha(const AlphaObjective& objective, const AlphaDomain& 
       const double t = elapsed();
       if (t >= max_seconds || (cancel != nullptr && cancel->load())) break;
       if (progress && t >= next_report) {
-        std::fprintf(stderr, "alpha: sampling: %.0f s, %ld of %ld samples, best %.10g\n", t, k, samples,
-                     out.leaders.front().value);
+        progress(formatLine("alpha: sampling: %.0f s, %ld of %ld samples, best %.10g", t, k, samples,
+                            out.leaders.front().value));
         next_report = t + 1.0;
       }
     }

@@ -25,11 +25,11 @@ struct SamplingOutcome {
 /// rotation, keeps the low discrepancy and makes the seed matter), or uniform points from
 /// std::mt19937_64 (whose output the C++ standard fixes) mapped by the top 53 bits, so the same
 /// seed gives the same points everywhere. Keeps the `keep` best. Stops early (fewer samples,
-/// reported in `samples`) at max_seconds or once `cancel` is set; progress lines on stderr from
-/// 1 s on when asked.
+/// reported in `samples`) at max_seconds or once `cancel` is set; progress lines to `progress`
+/// (when set) from 1 s on.
 SamplingOutcome sampleAlpha(const AlphaObjective& objective, const AlphaDomain& domain, long samples,
                             std::uint64_t seed, AlphaOptions::Sampler sampler, int keep,
-                            double max_seconds = 1e300, bool progress = false,
+                            double max_seconds = 1e300, const ProgressLine& progress = {},
                             const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace ejtune

@@ -124,7 +124,7 @@ AlphaResult computeAlphaOverUncertainty(const Arm& arm, const AlphaOptions& opti
     budget.relative_gap = options.relative_gap;
     budget.max_boxes = options.max_boxes;
     budget.max_seconds = share;
-    budget.progress = options.progress;
+    budget.progress = options.progressSink();
     budget.cancel = options.cancel;
     const CertifiedOutcome c = certifyAlpha(objective, domain, *bounds[v], best, budget);
     evaluations += c.evaluations + c.boxes;

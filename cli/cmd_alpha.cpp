@@ -67,6 +67,7 @@ AlphaOptions parseOptions(const AlphaFlags& f) {
   else if (!f.bound.empty() && f.bound != "auto")
     throw InputError("--bound", 0, "--bound", "must be auto, planar or enclosure, not '" + f.bound + "'");
   o.progress = f.progress.show(true);
+  o.on_progress = stderrLines();
   if (const auto problem = o.problem()) throw flagError(*problem);  // AlphaOptions' rules
   return o;
 }

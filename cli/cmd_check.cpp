@@ -72,6 +72,7 @@ int run(const CheckFlags& f) {
   }
   options.global_gain = !f.no_global;
   options.alpha_options.progress = f.progress.show(false);
+  options.alpha_options.on_progress = stderrLines();
   if (const auto problem = options.problem()) throw flagError(*problem);  // CheckOptions' rules
   const std::string out = prepareOutDir(f.output);
 

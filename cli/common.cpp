@@ -4,6 +4,7 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 
 #include "model/arm_file.hpp"
 #include "model/expression.hpp"
@@ -62,6 +63,14 @@ void addProgressFlags(CLI::App* sub, ProgressFlags& flags) {
 }
 
 bool ProgressFlags::show(bool by_default) const { return !quiet && (progress || by_default); }
+
+ProgressLine stderrLines() {
+  return [](const std::string& line) {
+    static std::mutex serial;
+    std::lock_guard lock(serial);
+    std::cerr << line << '\n';
+  };
+}
 
 void addArmFlags(CLI::App* sub, ArmFlags& flags) {
   sub->add_option("ARM", flags.path, "arm file (YAML, SPEC §9)")->required();

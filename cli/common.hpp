@@ -14,6 +14,7 @@
 #include "analysis/simulator.hpp"
 #include "model/arm.hpp"
 #include "model/elastic_plant.hpp"
+#include "model/progress_line.hpp"
 #include "tuner/scenario_set.hpp"
 
 namespace ejtune::cli {
@@ -46,6 +47,9 @@ struct ProgressFlags {
   bool show(bool by_default) const;
 };
 void addProgressFlags(CLI::App* sub, ProgressFlags& flags);
+/// The command line's default for every library callback: each line on stderr, as ejtune has
+/// always printed it (the calls are serialized, so lines from worker threads never interleave).
+ProgressLine stderrLines();
 
 /// The stiffest joint accepted from --stiffness [Nm/rad] (real gears: 1e3..1e7).
 inline constexpr double kLargestStiffness = 1e9;
