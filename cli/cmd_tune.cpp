@@ -126,6 +126,7 @@ int run(const TuneFlags& f) {
   options.threads = clampThreads(f.threads, "--threads");
   options.global = !f.no_global;
   options.progress = f.progress.show(true);
+  options.on_progress = stderrLines();
   if (const auto problem = options.problem()) throw flagError(*problem);  // TuneOptions' rules
   for (const auto& [count, flag] : {std::pair{f.plants, "--plants"}, std::pair{f.tuning_plants, "--tuning-plants"}}) {
     if (!count) continue;

@@ -57,6 +57,7 @@ int run(const VerifyFlags& f) {
 
   VerificationOptions options;
   options.progress = f.progress.show(false);
+  options.on_progress = stderrLines();
   options.run.tolerance = positiveScalarFlag(f.tol, "--tol", options.run.tolerance);
   options.run.limits = resolveLimits(f.limits, arm);
   options.run.sampling = arm.sampling;

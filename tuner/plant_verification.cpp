@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cstring>
-#include <iostream>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -69,7 +68,7 @@ PlantVerification verifyOnPlants(const Arm& arm, DriveModel model, const GainSet
       },
       codec,
       [&](std::size_t k, const Timed& t) {
-        if (options.progress) std::cerr << "verify: " << plants[k / S].name << ": " << t.outcome.briefReport() << "\n";
+        if (options.progress) sayLine(options.on_progress, "verify: " + plants[k / S].name + ": " + t.outcome.briefReport());
       });
 
   std::vector<PlantOutcome> outcomes;

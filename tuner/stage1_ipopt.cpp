@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <iostream>
 #include <limits>
+#include <sstream>
 
 #include "analysis/conditions.hpp"
 #include "tuner/dense_nlp.hpp"
@@ -308,11 +308,12 @@ Stage1Result runStage1(const Surrogate& surrogate, const Stage1Options& options)
     bool from_trials = false;
     if (!tried.empty() && nlp.bestValue() < value)
       x = tried, value = nlp.bestValue(), feasible = true, from_trials = true;
-    if (options.progress)
-      std::cerr << "tune: stage 1 run " << result.runs << ": " << outcome.status << ", predicted "
-                << std::exp(value) << " s"
-                << (!feasible ? " (no feasible point)" : from_trials ? " (best point tried, not the last)" : "")
-                << "\n";
+    if (options.progress && options.on_progress) {
+      std::ostringstream line;
+      line << "tune: stage 1 run " << result.runs << ": " << outcome.status << ", predicted " << std::exp(value)
+           << " s" << (!feasible ? " (no feasible point)" : from_trials ? " (best point tried, not the last)" : "");
+      options.on_progress(line.str());
+    }
     if (!feasible || !(value < best)) continue;
     best = value;
     result.found = true;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "model/progress_line.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/surrogate.hpp"
 
@@ -29,7 +30,8 @@ struct Stage1Options {
   int starts = 3;                   ///< Ipopt runs, from the best points of a coarse grid
   int max_iterations = 50;          ///< per Ipopt run
   double max_seconds = 3.0;         ///< all runs together (CPU); a guard at 3× this stops a run
-  bool progress = false;
+  bool progress = false;            ///< a line per Ipopt run to on_progress
+  ProgressLine on_progress;         ///< with progress: "tune: stage 1 run 2: ...", from the calling thread
   const std::atomic<bool>* cancel = nullptr;  ///< set (Ctrl-C): the run stops after its iteration, no new run starts
 };
 

@@ -6,9 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
-#include <iostream>
 #include <limits>
 #include <mutex>
+#include <sstream>
 #include <thread>
 #include <tuple>
 
@@ -160,11 +160,13 @@ struct Driver {
       best = s.value;
       best_z.assign(z, z + encoding.size());
       best_score = s;
-      if (options.progress) {
+      if (options.progress && options.on_progress) {
+        std::ostringstream line;
+        line << "tune: stage 2 [" << report.algorithm << "] evaluation " << report.evaluations << ": score "
+             << s.value << (s.converged ? " s (all converged" : " (not all converged")
+             << (s.within_limit ? ")" : ", a peak above its limit)");
         std::lock_guard lock(progress_mutex);
-        std::cerr << "tune: stage 2 [" << report.algorithm << "] evaluation " << report.evaluations << ": score "
-                  << s.value << (s.converged ? " s (all converged" : " (not all converged")
-                  << (s.within_limit ? ")" : ", a peak above its limit)") << "\n";
+        options.on_progress(line.str());
       }
     }
     return s.value;
@@ -510,15 +512,17 @@ Stage2Result runStage2(const TuningCases& cases, const Candidate& start_candidat
   result.global_used = options.global && (misled || starts_b.empty());
   if (starts_b.empty()) starts_b.push_back(second);
 
-  if (options.progress)
-    std::cerr << "tune: stage 2 scan of " << grid.size() << " (T, ramp) pairs at " << scan_horizon
-              << " s: stage 1's point scores " << scanned.front().value
-              << (result.alternative_scores.empty() ? std::string()
-                                                    : ", the first alternative " + std::to_string(result.alternative_scores.front().value))
-              << ", best " << scanned[first].value
-              << " (T " << grid[first].trigger.period << " s, ramp " << grid[first].ramp << " s)"
-              << (misled ? "; no point converges everywhere: the surrogate misleads" : "")
-              << (result.global_used ? "; driver B searches globally" : "") << "\n";
+  if (options.progress && options.on_progress) {
+    std::ostringstream line;
+    line << "tune: stage 2 scan of " << grid.size() << " (T, ramp) pairs at " << scan_horizon
+         << " s: stage 1's point scores " << scanned.front().value
+         << (result.alternative_scores.empty() ? std::string()
+                                               : ", the first alternative " + std::to_string(result.alternative_scores.front().value))
+         << ", best " << scanned[first].value << " (T " << grid[first].trigger.period << " s, ramp " << grid[first].ramp
+         << " s)" << (misled ? "; no point converges everywhere: the surrogate misleads" : "")
+         << (result.global_used ? "; driver B searches globally" : "");
+    options.on_progress(line.str());
+  }
 
   // Step 3: the two drivers, side by side.
   std::mutex progress_mutex;

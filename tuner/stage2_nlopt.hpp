@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "model/progress_line.hpp"
 #include "tuner/scenario_run.hpp"
 #include "tuner/search_space.hpp"
 #include "tuner/case_runner.hpp"
@@ -60,7 +61,9 @@ struct Stage2Options {
   /// Maps every candidate the stage simulates to an admissible one (strict mode: the period
   /// raised to the dwell bound, dwell_bound.hpp); empty: every point of the box is admissible.
   std::function<Candidate(const Candidate&)> admit;
-  bool progress = false;
+  bool progress = false;  ///< the scan's line and each driver's improvements to on_progress
+  /// With progress: "tune: stage 2 ..." lines (serialized; from the drivers' threads).
+  ProgressLine on_progress;
 };
 
 /// The simulated score of one candidate (see the header comment).

@@ -10,7 +10,6 @@
 #include <chrono>
 #include <functional>
 #include <cmath>
-#include <iostream>
 #include <limits>
 #include <sstream>
 
@@ -130,6 +129,7 @@ bool alphaStep(const Arm& arm, const TuneOptions& options, TuneResult& result, c
   } else {
     AlphaOptions alpha_options = options.alpha_options;
     alpha_options.progress = options.progress;
+    alpha_options.on_progress = options.on_progress;
     result.alpha_result = computeAlpha(arm, alpha_options);
     const ConditionAlpha used = conditionAlpha(*result.alpha_result);  // analysis/condition_alpha.hpp
     result.alpha = used.value;
@@ -195,6 +195,7 @@ Candidate stage1Step(const Arm& arm, const Eigen::VectorXd& K_conditions, const 
   s1.starts = options.stage1_starts;
   s1.max_seconds = options.stage1_seconds;
   s1.progress = options.progress;
+  s1.on_progress = options.on_progress;
   s1.cancel = options.cancel;
   const Candidate probe = fallbackCandidate(arm, bounds);
   surrogate.keepWorst({probe.kp_over_beta, probe.kd, probe.trigger.period, probe.ramp}, kSurrogateScenarios);
@@ -267,6 +268,7 @@ Stage2Options stage2Options(const Arm& arm, const TuningCases& cases, const Sear
   s2.alternatives.push_back(withRampSpeed(textbookCandidate(arm, bounds), options.limits));
   s2.alternatives.back().trigger.kind = options.trigger;
   s2.progress = options.progress;
+  s2.on_progress = options.on_progress;
   if (dwell && !dwell->empty()) s2.admit = [dwell](const Candidate& c) { return dwell->admit(c); };
   return s2;
 }
@@ -489,8 +491,7 @@ VerificationResult verifyWith(const CaseRunner& runner, const ElasticJointPlant&
   result.tolerance = v.run.tolerance;
   result.outcomes = runner.runAll(jobs);
   if (v.progress)
-    for (const ScenarioOutcome& o : result.outcomes)
-      v.on_progress ? v.on_progress(o.briefReport()) : void(std::cerr << "verify: " << o.briefReport() << "\n");
+    for (const ScenarioOutcome& o : result.outcomes) sayLine(v.on_progress, "verify: " + o.briefReport());
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
@@ -582,6 +583,7 @@ void verifyStep(const Arm& arm, const TunePlantList& list, const std::vector<Sce
   v.run.sampling = arm.sampling;
   v.run.max_horizon = options.max_horizon;
   v.progress = options.progress;
+  v.on_progress = options.on_progress;
   v.run.cancel = options.cancel;
   result.verification = verifyWith(runner, *list.nominal, result.gains, tuning_set, held_out, v);
   say(result.verification->briefReport());
@@ -603,9 +605,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
                 const std::vector<Scenario>& held_out, const TuneOptions& options) {
   const auto t0 = Clock::now();
   const Say say = [&](const std::string& line) {
-    if (!options.progress) return;
-    if (options.on_progress) options.on_progress(line);
-    else std::cerr << "tune: " << line << "\n";
+    if (options.progress) sayLine(options.on_progress, "tune: " + line);
   };
   auto finish = [&](TuneResult& r) {
     r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -83,7 +83,7 @@ struct TuneOptions {
   bool global = true;                     ///< stage 2's global driver
   double max_horizon = 240.0;             ///< verification: longest horizon per scenario [s]
   unsigned threads = 0;                   ///< simulation threads (0: all cores)
-  bool progress = false;                  ///< progress lines on stderr
+  bool progress = false;                  ///< progress lines to on_progress
   /// With an uncertain arm: the plants of robust tuning and of its verification (robustness.hpp).
   RobustOptions robust;
   /// The workspace (SPEC §5): the box the adversarial rounds draw from (empty: the joint
@@ -103,8 +103,10 @@ struct TuneOptions {
   /// finished (the best gains so far, unverified) and says where it stopped.
   const std::atomic<bool>* cancel = nullptr;
 
-  /// With progress: where tune's own lines go instead of stderr (stage 1 and 2 still print theirs).
-  std::function<void(const std::string&)> on_progress;
+  /// With progress: receives every line of the run as the command line prints it: tune's own
+  /// ("tune: ..."), α's ("alpha: ..."), stage 1's and 2's ("tune: stage 1 ...") and the
+  /// verification's ("verify: ..."); from pool threads too, never two at once. Unset: no lines.
+  ProgressLine on_progress;
 
   /// The first option out of its domain (tune_options.cpp), named with its flag.
   std::optional<OptionProblem> problem() const;

@@ -1,7 +1,6 @@
 #include "tuner/verification.hpp"
 
 #include <chrono>
-#include <iostream>
 #include <sstream>
 
 #include "analysis/simulation_result.hpp"
@@ -116,9 +115,7 @@ VerificationResult verifyGains(const ElasticJointPlant& plant, const GainSet& se
       },
       scenarioOutcomeCodec(),
       [&](std::size_t, const ScenarioOutcome& o) {  // serialized, on rank 0
-        if (!options.progress) return;
-        if (options.on_progress) options.on_progress(o.briefReport());
-        else std::cerr << "verify: " << o.briefReport() << "\n";
+        if (options.progress) sayLine(options.on_progress, "verify: " + o.briefReport());
       });
   for (auto& o : outcomes) result.outcomes.push_back(o ? std::move(*o) : ScenarioOutcome{});
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

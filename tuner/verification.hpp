@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "model/option_problem.hpp"
+#include "model/progress_line.hpp"
 #include "tuner/scenario_run.hpp"
 #include "tuner/task_executor.hpp"
 #include "tuner/thread_pool.hpp"
@@ -18,9 +19,10 @@ namespace ejtune {
 
 struct VerificationOptions {
   RunSettings run;       ///< tolerance, torque limit, horizons, integrator
-  bool progress = false; ///< one line per scenario on stderr
-  /// With progress: where the lines go instead of stderr (called serialized, from pool threads).
-  std::function<void(const std::string&)> on_progress;
+  bool progress = false; ///< one line per scenario to on_progress
+  /// With progress: receives each line ("verify: ...", "verify: plant 3: ..." for plants), called
+  /// serialized, from pool threads. Unset: no lines.
+  ProgressLine on_progress;
 
   /// The first option out of its domain, named with its flag (tolerance, horizon, limits).
   std::optional<OptionProblem> problem() const;
