@@ -172,7 +172,7 @@ int run(const RegionFlags& f) {
     std::cerr << "region: warning: " << *w << "\n";
   }
   options.threads = static_cast<int>(
-      clampThreads(f.threads > 0 ? static_cast<unsigned>(f.threads) : threadsPerRank(), "--threads"));
+      clampThreads(f.threads > 0 ? static_cast<unsigned>(f.threads) : threadsPerRank(), "--threads", stderrLines()));
   options.simulated = !f.no_simulation;
 
   std::vector<ChosenPoint> points;
@@ -213,7 +213,7 @@ int run(const RegionFlags& f) {
   const bool resuming = !f.resume.empty();
   // Under mpirun every rank runs this command; rank 0 alone reads the journal, writes files and
   // shows progress, the others compute points (tuner/task_executor.hpp).
-  ThreadPool pool(static_cast<unsigned>(options.threads));
+  ThreadPool pool(static_cast<unsigned>(options.threads), stderrLines());
   TaskExecutor executor(pool);
   const bool root = executor.root();
   if (resuming) {
@@ -255,6 +255,7 @@ int run(const RegionFlags& f) {
   options.cancel = &installInterruptFlag();
   executor.cancel = options.cancel;
   options.executor = &executor;
+  options.on_note = stderrLines();
   // mpirun ends a run it was told to stop (Ctrl-C) or whose rank died with SIGTERM to every rank:
   // rank 0 then says where the finished points are (each is journalled as it arrives).
   // mpirun may drop what rank 0 writes while it ends the job, so where the points go is also

@@ -20,7 +20,8 @@ int run(const ReproduceFlags& f) {
   if (f.threads < 1) throw InputError("--threads", 0, "--threads", "must be at least 1");
   const std::string out = prepareOutDir(f.output);
   ReproduceOptions options;
-  options.threads = static_cast<int>(clampThreads(static_cast<unsigned>(f.threads), "--threads"));
+  options.threads = static_cast<int>(clampThreads(static_cast<unsigned>(f.threads), "--threads", stderrLines()));
+  options.on_note = stderrLines();
   options.record_series = true;  // the last-period measures need the series, figures or not
   options.cancel = &installInterruptFlag();
   if (f.progress.show(true))

@@ -123,10 +123,11 @@ int run(const TuneFlags& f) {
   options.stage2_work = positiveScalarFlag(f.work_budget, "--work-budget", options.stage2_work);
   setTimeBudget(options, positiveScalarFlag(f.time_budget, "--time-budget", options.stage2_cpu_seconds));
   options.max_horizon = positiveScalarFlag(f.max_horizon, "--max-horizon", options.max_horizon);
-  options.threads = clampThreads(f.threads, "--threads");
+  options.threads = clampThreads(f.threads, "--threads", stderrLines());
   options.global = !f.no_global;
   options.progress = f.progress.show(true);
   options.on_progress = stderrLines();
+  options.on_note = stderrLines();
   if (const auto problem = options.problem()) throw flagError(*problem);  // TuneOptions' rules
   for (const auto& [count, flag] : {std::pair{f.plants, "--plants"}, std::pair{f.tuning_plants, "--tuning-plants"}}) {
     if (!count) continue;
@@ -168,7 +169,7 @@ int run(const TuneFlags& f) {
   // Under mpirun rank 0 tunes and the other ranks serve its simulations (tuner/case_runner.hpp):
   // they build the same plants and run the batches rank 0 sends; rank 0 alone writes and prints.
   // Tuning cannot run in step on every rank: its CPU and wall-clock budgets decide differently.
-  ThreadPool pool(options.threads > 0 ? options.threads : threadsPerRank());
+  ThreadPool pool(options.threads > 0 ? options.threads : threadsPerRank(), stderrLines());
   TaskExecutor executor(pool);
   const TunePlantList plants = tunePlantList(arm, options.model, options.robust);
   // mpirun answers Ctrl-C with SIGTERM to every rank: each rank takes it as Ctrl-C, so the

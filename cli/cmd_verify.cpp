@@ -66,7 +66,7 @@ int run(const VerifyFlags& f) {
   const ElasticJointPlant plant(arm, parseDriveModel(f.model));
   // Under mpirun every rank runs this command and shares the scenarios (tuner/task_executor.hpp);
   // rank 0 alone writes files and prints.
-  ThreadPool pool(clampThreads(f.threads > 0 ? f.threads : threadsPerRank(), "--threads"));
+  ThreadPool pool(clampThreads(f.threads > 0 ? f.threads : threadsPerRank(), "--threads", stderrLines()), stderrLines());
   TaskExecutor executor(pool);
   const std::string out = executor.root() ? prepareOutDir(f.output) : std::string();
 

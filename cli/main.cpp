@@ -5,6 +5,8 @@
 #include <iostream>
 #include <new>
 
+#include <unistd.h>
+
 #include "cli/error_report.hpp"
 #include "ejtune/version.hpp"
 #include "cli/flag_values.hpp"
@@ -106,6 +108,12 @@ int runCommandLine(int argc, char** argv, std::string& failure) {
   }
 }
 
+// A rank's own failure on its terminal, even on a rank whose stderr the MPI start silenced.
+void sayOnTerminal(const std::string& text) {
+  const std::string line = text + "\n";
+  [[maybe_unused]] const ssize_t n = ::write(ejtune::terminalStderr(), line.data(), line.size());
+}
+
 }  // namespace
 }  // namespace ejtune::cli
 
@@ -125,6 +133,6 @@ int main(int argc, char** argv) {
     std::cerr << "ejtune: could not write the result to standard output (a full device or a closed pipe?)\n";
     if (status == kSuccess) status = kInternalError, failure = "could not write to standard output";
   }
-  ejtune::endRankRun(status, failure);
+  ejtune::endRankRun(status, failure, sayOnTerminal);
   return status;
 }

@@ -156,7 +156,7 @@ RenderedFigure writeFigure(const std::string& directory, const Figure& figure) {
   return out;
 }
 
-void renderFigures(std::vector<RenderedFigure>& figures, int jobs) {
+void renderFigures(std::vector<RenderedFigure>& figures, int jobs, const ProgressLine& on_note) {
   std::atomic<size_t> next{0};
   auto worker = [&] {
     for (size_t k = next++; k < figures.size(); k = next++) {
@@ -183,7 +183,7 @@ void renderFigures(std::vector<RenderedFigure>& figures, int jobs) {
       }
     }
   };
-  startWorkers(std::max(1, std::min<int>(jobs, static_cast<int>(figures.size()))), worker);
+  startWorkers(std::max(1, std::min<int>(jobs, static_cast<int>(figures.size()))), worker, on_note);
 }
 
 }  // namespace ejtune

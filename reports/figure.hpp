@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "model/progress_line.hpp"
+
 namespace ejtune {
 
 struct Figure {
@@ -35,8 +37,9 @@ struct RenderedFigure {
 /// Writes the figure's data and script into `directory`. Does not run gnuplot.
 RenderedFigure writeFigure(const std::string& directory, const Figure& figure);
 
-/// Runs gnuplot on each written figure, `jobs` at a time; fills rendered/error.
-void renderFigures(std::vector<RenderedFigure>& figures, int jobs = 2);
+/// Runs gnuplot on each written figure, `jobs` at a time; fills rendered/error. Fewer threads than
+/// `jobs` (a process limit) is said to `on_note`, when set.
+void renderFigures(std::vector<RenderedFigure>& figures, int jobs = 2, const ProgressLine& on_note = {});
 
 /// The complete script for a figure (terminal loop around the body).
 std::string gnuplotScript(const Figure& figure);

@@ -52,6 +52,8 @@ struct RegionOptions {
   std::function<void(const RegionSample&)> on_sample;
   /// Called (serialized) after every finished point with the sampler's state.
   std::function<void(const std::string& stage, const SamplerProgress&)> progress;
+  /// Notes (fewer threads than asked for), called whatever `progress` is. Unset: none.
+  ProgressLine on_note;
   const std::atomic<bool>* cancel = nullptr;
   /// Where the points run: the ranks of an MPI run and their threads (then on_sample and progress
   /// are called on rank 0 alone). Empty: `threads` threads of this process.

@@ -183,7 +183,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
   std::optional<TaskExecutor> own_executor;
   TaskExecutor* executor = options.executor;
   if (executor == nullptr) {
-    own_pool.emplace(static_cast<unsigned>(std::max(1, options.threads)));
+    own_pool.emplace(static_cast<unsigned>(std::max(1, options.threads)), options.on_note);
     own_executor.emplace(*own_pool, nullptr);
     own_executor->cancel = options.cancel;
     executor = &*own_executor;
@@ -217,6 +217,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
   sampler.coarse = options.coarse;
   sampler.threads = options.threads;
   sampler.cancel = options.cancel;
+  sampler.on_note = options.on_note;
   sampler.split_boundary_triangles = options.split_boundary_triangles;
 
   if (want_theory || want_static) {

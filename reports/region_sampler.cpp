@@ -109,7 +109,7 @@ int unresolvedEdges(const std::map<LatticeIndex, Margins>& samples) {
 SamplerResult sampleAdaptively(const SamplerOptions& options, const PointEvaluator& evaluate,
                                const std::map<LatticeIndex, Margins>& known,
                                const std::function<void(const SamplerProgress&)>& progress) {
-  ThreadPool pool(static_cast<unsigned>(std::max(1, options.threads)));
+  ThreadPool pool(static_cast<unsigned>(std::max(1, options.threads)), options.on_note);
   TaskExecutor executor(pool, nullptr);
   executor.cancel = options.cancel;
   const TaskCodec<Margins> local;  // one process: nothing crosses

@@ -14,6 +14,8 @@
 #include <optional>
 #include <vector>
 
+#include "model/progress_line.hpp"
+
 namespace ejtune {
 
 struct LatticeIndex {
@@ -33,6 +35,7 @@ struct SamplerOptions {
   /// lattice that touch it (a narrow tongue of the region), for some more points.
   bool split_boundary_triangles = true;
   const std::atomic<bool>* cancel = nullptr;  ///< stop between points (Ctrl-C)
+  ProgressLine on_note;  ///< notes (fewer threads than asked for); unset: none
 };
 
 struct SamplerProgress {

@@ -138,7 +138,7 @@ ReproduceResult reproduceSeedScenarios(const ReproduceOptions& options) {
       }
     }
   };
-  startWorkers(std::max(1, options.threads), worker);
+  startWorkers(std::max(1, options.threads), worker, options.on_note);
   for (auto& o : result.scenarios) o.measured = measureRun(o.iterative, o.pd, options.period, o.scenario.q_desired);
 
   // What the theory says about each scenario: (a)–(d) with the report's γ, and ρ_local. α does

@@ -23,6 +23,7 @@ struct ReproduceOptions {
   int threads = 2;           ///< simulations run in parallel
   bool record_series = true; ///< needed for figures
   const std::atomic<bool>* cancel = nullptr;
+  ProgressLine on_note;      ///< notes (fewer threads than asked for); unset: none
 };
 
 /// What ejtune measures on one scenario, in the terms the seed report uses.

@@ -5,8 +5,11 @@
 
 #include <functional>
 
+#include "model/progress_line.hpp"
+
 namespace ejtune {
 
-void startWorkers(int count, const std::function<void()>& worker);
+/// Threads that could not be created are said to `on_note`, when set.
+void startWorkers(int count, const std::function<void()>& worker, const ProgressLine& on_note = {});
 
 }  // namespace ejtune

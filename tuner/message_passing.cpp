@@ -74,11 +74,7 @@ int localRanks() {
   return n > 0 ? n : 1;
 }
 
-void rankNote(const std::string& text) {
-  const int fd = terminal_stderr >= 0 ? terminal_stderr : 2;
-  const std::string line = text + "\n";
-  [[maybe_unused]] const ssize_t n = ::write(fd, line.data(), line.size());
-}
+int terminalStderr() { return terminal_stderr >= 0 ? terminal_stderr : 2; }
 
 void finishMessagePassing() {
   if (current == nullptr || finished) return;

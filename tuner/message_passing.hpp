@@ -44,8 +44,8 @@ bool launchedAsRank();
 bool launchedAsRankSupported();
 
 /// Loads the plug-in and initialises MPI when launchedAsRank(), else does nothing. On every rank
-/// but 0 it sends stdout and stderr to /dev/null (rank 0 alone prints; rankNote() still reaches
-/// the terminal). Throws std::runtime_error when the plug-in or MPI cannot start. Call once, from
+/// but 0 it sends stdout and stderr to /dev/null (rank 0 alone prints; terminalStderr() still
+/// reaches the terminal). This is the launch's plumbing, not output: it writes nothing itself. Throws std::runtime_error when the plug-in or MPI cannot start. Call once, from
 /// main(), before any other thread starts.
 void startMessagePassing(int* argc, char*** argv);
 
@@ -58,8 +58,9 @@ int processRanks();
 /// Ranks of the run on this machine (OMPI_COMM_WORLD_LOCAL_SIZE), 1 alone.
 int localRanks();
 
-/// Writes `text` to the terminal's stderr even on a silenced rank (a rank's own failure).
-void rankNote(const std::string& text);
+/// The descriptor of the terminal's stderr, even on a silenced rank (a copy kept before the
+/// silencing): where the command line says a rank's own failure. 2 in a process of its own.
+int terminalStderr();
 
 /// MPI_Finalize when it was started (idempotent).
 void finishMessagePassing();

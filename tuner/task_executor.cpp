@@ -425,7 +425,7 @@ std::string TaskExecutor::shareFromRoot(const std::string& text) {
 
 namespace ejtune {
 
-void endRankRun(int status, const std::string& failure) {
+void endRankRun(int status, const std::string& failure, const ProgressLine& on_note) {
   MessagePassing* mp = messagePassing();
   if (mp == nullptr) return;
   if (!failure.empty() && mp->size() > 1) {
@@ -436,7 +436,7 @@ void endRankRun(int status, const std::string& failure) {
       const std::string message = w.take();
       for (int r = 1; r < mp->size(); ++r) mp->send(r, kAbort, message);
     } else {
-      rankNote("ejtune: rank " + std::to_string(mp->rank()) + ": " + failure);
+      sayLine(on_note, "ejtune: rank " + std::to_string(mp->rank()) + ": " + failure);
       mp->send(0, kFailed, failure);  // rank 0's next batch ends with it
     }
   }

@@ -137,9 +137,10 @@ unsigned threadsPerRank();
 
 /// Ends this rank's part of an MPI run (main(), once, with the exit status). When this rank failed
 /// with an error of its own (`failure` not empty): rank 0 tells the others, which end with
-/// RunAborted(status); another rank says so on its terminal and tells rank 0, whose batch ends
-/// with RankFailure. Then MPI_Finalize. Does nothing in a process of its own.
-void endRankRun(int status, const std::string& failure);
+/// RunAborted(status); another rank says so to `on_note` ("ejtune: rank 3: ...": the command line
+/// writes it to terminalStderr()) and tells rank 0, whose batch ends with RankFailure. Then
+/// MPI_Finalize. Does nothing in a process of its own.
+void endRankRun(int status, const std::string& failure, const ProgressLine& on_note = {});
 
 /// Stamps the number of ranks into a command's JSON output ("ranks": N).
 inline constexpr const char* kRanksKey = "ranks";

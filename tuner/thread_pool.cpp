@@ -1,10 +1,10 @@
 #include "tuner/thread_pool.hpp"
 
-#include <iostream>
+#include <string>
 
 namespace ejtune {
 
-ThreadPool::ThreadPool(unsigned threads) {
+ThreadPool::ThreadPool(unsigned threads, const ProgressLine& on_note) {
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   requested_ = threads;
   // A thread that cannot be created (a process or memory limit) must not end the run: the pool
@@ -21,17 +21,18 @@ ThreadPool::ThreadPool(unsigned threads) {
     }
   }
   if (workers_.size() < threads)
-    std::cerr << "ejtune: note: could start only " << workers_.size() << " of " << threads
-              << " threads (a process or memory limit); running on "
-              << (workers_.empty() ? "the main thread alone" : std::to_string(workers_.size()) + " threads") << "\n";
+    sayLine(on_note, "ejtune: note: could start only " + std::to_string(workers_.size()) + " of " +
+                         std::to_string(threads) + " threads (a process or memory limit); running on " +
+                         (workers_.empty() ? "the main thread alone" : std::to_string(workers_.size()) + " threads"));
 }
 
-unsigned clampThreads(unsigned requested, const char* flag) {
+unsigned clampThreads(unsigned requested, const char* flag, const ProgressLine& on_note) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const unsigned most = kThreadsPerCore * cores;
   if (requested <= most) return requested;
-  std::cerr << "ejtune: note: " << flag << " " << requested << " clamped to " << most << " (" << kThreadsPerCore
-            << " per core on " << cores << " cores): the simulations are CPU-bound, more threads only add memory\n";
+  sayLine(on_note, "ejtune: note: " + std::string(flag) + " " + std::to_string(requested) + " clamped to " +
+                       std::to_string(most) + " (" + std::to_string(kThreadsPerCore) + " per core on " +
+                       std::to_string(cores) + " cores): the simulations are CPU-bound, more threads only add memory");
   return most;
 }
 

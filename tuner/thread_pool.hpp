@@ -13,17 +13,20 @@
 #include <thread>
 #include <vector>
 
+#include "model/progress_line.hpp"
+
 namespace ejtune {
 
 class ThreadPool {
  public:
-  /// `threads` workers; 0 means std::thread::hardware_concurrency() (at least 1).
-  explicit ThreadPool(unsigned threads = 0);
+  /// `threads` workers; 0 means std::thread::hardware_concurrency() (at least 1). Fewer than
+  /// asked for (a thread that cannot be created) is said to `on_note`, when set.
+  explicit ThreadPool(unsigned threads = 0, const ProgressLine& on_note = {});
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
 
-  /// The workers running: fewer than asked for when threads could not be created (said on stderr).
+  /// The workers running: fewer than asked for when threads could not be created (said to on_note).
   unsigned size() const { return static_cast<unsigned>(workers_.size()); }
   unsigned requested() const { return requested_; }
 
@@ -47,7 +50,7 @@ class ThreadPool {
 /// More simulation threads than this per core only cost memory (the work is CPU-bound).
 inline constexpr unsigned kThreadsPerCore = 4;
 /// `requested` (a --threads value, 0 = all cores), at most kThreadsPerCore per core; a clamp is
-/// said on stderr, naming `flag`.
-unsigned clampThreads(unsigned requested, const char* flag);
+/// said to `on_note` (when set), naming `flag`.
+unsigned clampThreads(unsigned requested, const char* flag, const ProgressLine& on_note = {});
 
 }  // namespace ejtune

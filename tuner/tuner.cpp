@@ -634,7 +634,7 @@ TuneResult tune(const Arm& arm, const std::vector<Scenario>& scenarios,
     result.robustness = RobustnessReport{};
     result.robustness->tuning_plants = list.tuning.named;
   }
-  ThreadPool pool(options.threads);
+  ThreadPool pool(options.threads, options.on_note);
   const CaseRunner runner = options.executor ? CaseRunner(pool, *options.executor, list.all()) : CaseRunner(pool);
   say(std::to_string(scenarios.size()) + " tuning scenarios" +
       (robust ? " on " + std::to_string(cases.plants.size()) + " plants" : std::string()) + ", " +

@@ -107,6 +107,8 @@ struct TuneOptions {
   /// ("tune: ..."), α's ("alpha: ..."), stage 1's and 2's ("tune: stage 1 ...") and the
   /// verification's ("verify: ..."); from pool threads too, never two at once. Unset: no lines.
   ProgressLine on_progress;
+  /// Notes whatever `progress` says ("ejtune: note: could start only 2 of 8 threads ..."). Unset: none.
+  ProgressLine on_note;
 
   /// The first option out of its domain (tune_options.cpp), named with its flag.
   std::optional<OptionProblem> problem() const;
