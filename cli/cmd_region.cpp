@@ -17,7 +17,7 @@
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
 #include "reports/interrupt.hpp"
-#include "reports/progress_bar.hpp"
+#include "cli/progress_bar.hpp"
 #include "reports/region_horizon.hpp"
 #include "reports/region_journal.hpp"
 #include "reports/region_output.hpp"

@@ -1,10 +1,10 @@
-#include "reports/progress_bar.hpp"
+#include "cli/progress_bar.hpp"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace ejtune {
+namespace ejtune::cli {
 
 ProgressBar::ProgressBar(std::string label, bool enabled)
     : label_(std::move(label)), enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0),
@@ -38,4 +38,4 @@ void ProgressBar::finish() {
   drawn_ = false;
 }
 
-}  // namespace ejtune
+}  // namespace ejtune::cli

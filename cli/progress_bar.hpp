@@ -1,4 +1,5 @@
-// A progress bar on stderr for long runs (stdout stays clean for --json). On a terminal it is
+// The command line's progress bar on stderr for long runs (stdout stays clean for --json); only
+// the command line draws on a terminal, so it lives here, not in the library. On a terminal it is
 // redrawn in place (at most ten times a second); into a file or pipe it prints one line per
 // finished round instead, so that logs stay readable.
 #pragma once
@@ -6,7 +7,7 @@
 #include <chrono>
 #include <string>
 
-namespace ejtune {
+namespace ejtune::cli {
 
 class ProgressBar {
  public:
@@ -26,4 +27,4 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
-}  // namespace ejtune
+}  // namespace ejtune::cli
