@@ -16,6 +16,7 @@
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
+#include "cli/interrupt_exit.hpp"
 #include "reports/interrupt.hpp"
 #include "cli/progress_bar.hpp"
 #include "reports/region_horizon.hpp"

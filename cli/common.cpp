@@ -10,6 +10,7 @@
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
+#include "cli/interrupt_exit.hpp"
 #include "reports/interrupt.hpp"
 
 namespace ejtune::cli {

@@ -1,6 +1,7 @@
 // Ctrl-C as a request to stop: the first SIGINT sets a flag that long runs poll (simulations
 // through SimulationOptions::cancel, the region sampler between points), so that every finished
-// point is kept. A second SIGINT falls back to the default action and ends the process.
+// point is kept. A second SIGINT falls back to the default action and ends the process. The
+// handlers that write a message and exit are the command line's (cli/interrupt_exit.hpp).
 #pragma once
 
 #include <atomic>
@@ -9,15 +10,6 @@ namespace ejtune {
 
 /// Installs the handler (idempotent) and returns the flag it sets.
 const std::atomic<bool>& installInterruptFlag();
-
-/// For a run that cannot stop between steps (tune): Ctrl-C writes `message` (and `json`, when not
-/// empty, to stdout) and ends the process with status 130 at once. Both strings must outlive the run.
-void installInterruptExit(const char* message, const char* json);
-
-/// For rank 0 of an MPI run: mpirun answers Ctrl-C, or a rank that died, with SIGTERM to every
-/// rank (and SIGKILL soon after); on SIGTERM write `message` to stderr and end with status 130.
-/// `message` must outlive the run.
-void installTerminationNote(const char* message);
 
 /// For every rank of an MPI run that can stop between steps (tune): SIGTERM, which mpirun sends
 /// every rank when it is interrupted (and SIGKILL odls_base_sigkill_timeout later, 1 s by
