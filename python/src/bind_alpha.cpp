@@ -63,7 +63,8 @@ void bindArmAndAlpha(py::module_& m) {
           else if (*bound == "enclosure") o.box_bound = AlphaOptions::BoxBound::enclosure;
           else if (*bound != "auto") kw.fail("bound", "must be auto, planar or enclosure, not '" + *bound + "'");
         }
-        o.progress = kw.flag("progress", false);
+        py::object callback;
+        o.progress = progressFrom(kw, callback, o.on_progress);
         kw.finish();
         kw.raise(o.problem());
         if (o.box_bound == AlphaOptions::BoxBound::planar_structure && !arm.planar())

@@ -39,7 +39,8 @@ void bindCheck(py::module_& m) {
         if (const auto s = kw.count("samples", 1)) o.global.samples = o.alpha_options.samples = *s;
         if (const auto s = kw.count("seed", 0)) o.global.seed = o.alpha_options.seed = static_cast<std::uint64_t>(*s);
         o.global_gain = !kw.flag("no_global", false);
-        o.alpha_options.progress = kw.flag("progress", false);
+        py::object callback;
+        o.alpha_options.progress = progressFrom(kw, callback, o.alpha_options.on_progress);
         kw.finish();
         kw.raise(o.problem());
         // α stops at Ctrl-C; the global gain's search runs to its end (seconds).

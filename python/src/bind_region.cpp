@@ -59,6 +59,7 @@ void bindRegion(py::module_& m) {
         o.coarse = static_cast<int>(kw.count("coarse", 0).value_or(9));
         o.threads = static_cast<int>(
             kw.count("threads", 0).value_or(std::max(1u, std::thread::hardware_concurrency())));
+        o.on_note = stderrLines();  // region= has no progress=: notes on stderr, as the command line says them
         kw.raise(o.problem());
         o.simulated = !kw.flag("no_simulation", false);
         UpdateTrigger longest = base.set.trigger;

@@ -38,33 +38,9 @@ DriveModel modelFrom(Keywords& kw) {
   return DriveModel::reduced;
 }
 
-unsigned threadsFrom(Keywords& kw) {
+unsigned threadsFrom(Keywords& kw, const ProgressLine& on_note) {
   const long requested = kw.count("threads", 0).value_or(0);
-  return clampThreads(static_cast<unsigned>(requested), "threads");
-}
-
-/// progress=True prints on stderr as the command line does; progress=callable gets each line
-/// instead (called with the GIL taken, from the threads doing the work; `callback` must outlive
-/// the run).
-bool progressFrom(Keywords& kw, py::object& callback, std::function<void(const std::string&)>& sink) {
-  if (!kw.has("progress")) {
-    kw.flag("progress", false);
-    return false;
-  }
-  const py::object value = py::reinterpret_borrow<py::object>(kw.peek("progress"));
-  if (!PyCallable_Check(value.ptr())) return kw.flag("progress", false);  // True / False
-  kw.flag("progress", true);
-  callback = value;
-  const PyObject* fn = callback.ptr();
-  sink = [fn](const std::string& line) {
-    py::gil_scoped_acquire gil;
-    try {
-      py::handle(const_cast<PyObject*>(fn))(line);
-    } catch (py::error_already_set& e) {
-      e.discard_as_unraisable("ejtune progress callback");
-    }
-  };
-  return true;
+  return clampThreads(static_cast<unsigned>(requested), "threads", on_note);
 }
 
 /// verify's result, with the plants when asked for.
@@ -127,7 +103,8 @@ void bindVerifyAndTune(py::module_& m) {
         o.run.sampling = arm.sampling;
         o.run.max_horizon = kw.number("duration", kw.number("max_horizon", o.run.max_horizon));
         const DriveModel model = modelFrom(kw);
-        const unsigned threads = threadsFrom(kw);
+        const ProgressLine notes = notesTo(o.progress, o.on_progress);
+        const unsigned threads = threadsFrom(kw, notes);
         const long plants = kw.count("plants", 0).value_or(0);
         const auto plant_seed = static_cast<std::uint64_t>(kw.count("plant_seed", 0).value_or(1));
         kw.finish();
@@ -139,7 +116,7 @@ void bindVerifyAndTune(py::module_& m) {
           VerificationOptions with_cancel = o;
           with_cancel.run.cancel = cancel;
           const ElasticJointPlant plant(arm, model);
-          ThreadPool pool(threads);
+          ThreadPool pool(threads, notes);
           Verification v;
           v.result = verifyGains(plant, set, scenarios, {}, with_cancel, pool);
           if (plants > 0)
@@ -203,7 +180,10 @@ void bindVerifyAndTune(py::module_& m) {
         setTimeBudget(o, kw.number("time_budget", o.stage2_cpu_seconds));
         o.stage2_work = kw.number("work_budget", o.stage2_work);
         o.max_horizon = kw.number("max_horizon", o.max_horizon);
-        o.threads = threadsFrom(kw);
+        py::object callback;
+        o.progress = progressFrom(kw, callback, o.on_progress);
+        o.on_note = notesTo(o.progress, o.on_progress);
+        o.threads = threadsFrom(kw, o.on_note);
         o.global = !kw.flag("no_global", false);
         // Robust tuning (an uncertain arm): the plant sets, as `tune --plants --tuning-plants --plant-seed`.
         for (const auto& [name, count] : {std::pair{"plants", &o.robust.verification_plants},
@@ -216,8 +196,6 @@ void bindVerifyAndTune(py::module_& m) {
           }
         o.robust.plant_seed = static_cast<std::uint64_t>(kw.count("plant_seed", 0).value_or(1));
         o.robust.compare_nominal = !kw.flag("no_nominal", false);
-        py::object callback;
-        o.progress = progressFrom(kw, callback, o.on_progress);
         const std::vector<Scenario> scenarios = scenariosFrom(kw, arm);
         const long holdout = kw.count("holdout", 0).value_or(kDefaultHeldOutPairs);
         const auto seed = static_cast<std::uint64_t>(kw.count("seed", 0).value_or(1));

@@ -1,6 +1,8 @@
 #include "support.hpp"
 
 #include <cmath>
+#include <iostream>
+#include <mutex>
 
 #include "model/expression.hpp"
 #include "model/uncertainty.hpp"
@@ -173,6 +175,36 @@ GainSet gainSetFrom(Keywords& kw, int n, bool with_trigger) {
   }
   kw.raise(set.problem());
   return set;
+}
+
+ProgressLine stderrLines() {
+  return [](const std::string& line) {
+    static std::mutex serial;
+    std::lock_guard lock(serial);
+    std::cerr << line << '\n';
+  };
+}
+
+bool progressFrom(Keywords& kw, py::object& callback, ProgressLine& sink) {
+  if (!kw.has("progress")) return kw.flag("progress", false);
+  const py::object value = py::reinterpret_borrow<py::object>(kw.peek("progress"));
+  if (!PyCallable_Check(value.ptr())) {  // True / False
+    const bool on = kw.flag("progress", false);
+    if (on) sink = stderrLines();
+    return on;
+  }
+  kw.flag("progress", true);
+  callback = value;
+  const PyObject* fn = callback.ptr();
+  sink = [fn](const std::string& line) {
+    py::gil_scoped_acquire gil;
+    try {
+      py::handle(const_cast<PyObject*>(fn))(line);
+    } catch (py::error_already_set& e) {
+      e.discard_as_unraisable("ejtune progress callback");
+    }
+  };
+  return true;
 }
 
 }  // namespace ejtune::python

@@ -22,6 +22,7 @@
 #include "model/arm.hpp"
 #include "model/input_error.hpp"
 #include "model/option_problem.hpp"
+#include "model/progress_line.hpp"
 
 namespace ejtune::python {
 
@@ -74,6 +75,18 @@ Arm adjustedArm(const Arm& arm, Keywords& kw);
 /// kp, kd, beta (or gains=FILE), gamma and, with `with_trigger`, trigger, period, threshold,
 /// min_dwell, ramp, ramp_speed: the command line's gain flags.
 GainSet gainSetFrom(Keywords& kw, int n, bool with_trigger);
+
+/// Each line on stderr, as the command line prints it (serialized across threads).
+ProgressLine stderrLines();
+
+/// progress=: absent or False, no lines; True, each line on stderr as the command line prints it;
+/// a callable, each line to it instead (called with the GIL taken, from the threads doing the
+/// work; `callback` holds it and must outlive the run). Sets `sink`; returns whether progress is on.
+bool progressFrom(Keywords& kw, py::object& callback, ProgressLine& sink);
+
+/// Where notes go (fewer threads than asked for, a clamp): the progress sink when progress is on,
+/// else stderr, as the command line says them.
+inline ProgressLine notesTo(bool progress, const ProgressLine& sink) { return progress ? sink : stderrLines(); }
 
 /// Runs work(cancel) on another thread with the GIL released; every 50 ms the calling thread
 /// takes the GIL and lets Python's signal handlers run. Ctrl-C (KeyboardInterrupt) sets cancel,
