@@ -2,7 +2,8 @@
 // horizon reaches two update periods (or 2 s) past t_c, so a horizon that is short for the period
 // can never call a point converged: with T = 3 s, 12 s leaves t_c ≤ 6 s, two updates. The
 // default horizon leaves room for kRegionExpectedIterations updates before t_c; a given horizon
-// that leaves fewer than kRegionFewestIterations gets a warning on stderr and in the report.
+// that leaves fewer than kRegionFewestIterations gets a warning (horizonWarning) in the report;
+// the command line also says it on stderr.
 #pragma once
 
 #include <optional>
