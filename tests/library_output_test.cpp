@@ -12,7 +12,7 @@
 #include "analysis/alpha.hpp"
 #include "model/arm_file.hpp"
 #include "tuner/plant_verification.hpp"
-#include "tuner/thread_pool.hpp"
+#include "parallel/thread_pool.hpp"
 #include "tuner/tuner.hpp"
 #include "tuner/verification.hpp"
 
