@@ -1,7 +1,5 @@
 #include "model/yaml_document.hpp"
 
-#include <yaml-cpp/eventhandler.h>
-
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -10,52 +8,57 @@
 
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
+#include "model/yaml_alias_guard.hpp"
 
 namespace ejtune {
 
 namespace {
 
-// Where each document starts, from the parser's events (nothing else is kept).
-struct DocumentStarts final : YAML::EventHandler {
-  std::vector<YAML::Mark> marks;
-  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
-};
-
 int lineOf(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
 
 // Every mapping, at any depth, without recursion (the depth is the user's): a repeated plain key
-// is an error at its second occurrence, named by its path ("joints.stiffness", "[0].qd").
+// is an error at its second occurrence, named by its path ("joints.stiffness", "[0].qd"). Each
+// node keeps its parent's index and its own step of the path, so the walk is linear in the nodes
+// (a path string per node would cost the depth each time); the path is put together on an error.
+struct Step {
+  long parent;       // index into the steps, −1 at the root
+  std::string name;  // ".key", "key" at the top, or "[k]"
+};
+
+std::string pathOf(const std::vector<Step>& steps, long at) {
+  std::vector<const std::string*> names;
+  for (; at >= 0; at = steps[at].parent) names.push_back(&steps[at].name);
+  std::string path;
+  for (auto it = names.rbegin(); it != names.rend(); ++it) path += **it;
+  return path;
+}
+
 void rejectRepeatedKeys(const YAML::Node& root, const std::string& path) {
-  std::vector<std::pair<YAML::Node, std::string>> pending{{root, ""}};
-  long visited = 0;
+  std::vector<Step> steps;
+  std::vector<std::pair<YAML::Node, long>> pending{{root, -1}};
   while (!pending.empty()) {
-    const auto [node, where] = pending.back();
+    const auto [node, at] = pending.back();
     pending.pop_back();
-    if (++visited > kMaxYamlNodes)
+    if (static_cast<long>(steps.size()) > kMaxYamlNodes)  // YamlAliasGuard has counted them already
       throw InputError(path, lineOf(node), "",
-                       "the document expands to more than " + std::to_string(kMaxYamlNodes) +
-                           " nodes (aliases repeating aliases?)");
+                       "the document expands to more than " + std::to_string(kMaxYamlNodes) + " nodes");
     if (node.IsMap()) {
       std::set<std::string> seen;
       for (const auto& entry : node) {
         if (!entry.first.IsScalar()) continue;  // the readers refuse such keys with their own message
         const std::string key = entry.first.Scalar();
-        const std::string field = where.empty() ? key : where + "." + key;
+        steps.push_back({at, (at < 0 ? "" : ".") + key});
         if (!seen.insert(key).second)
-          throw InputError(path, lineOf(entry.first), field, "duplicate key (the mapping already has one)");
-        pending.emplace_back(entry.second, field);
+          throw InputError(path, lineOf(entry.first), pathOf(steps, static_cast<long>(steps.size()) - 1),
+                           "duplicate key (the mapping already has one)");
+        pending.emplace_back(entry.second, static_cast<long>(steps.size()) - 1);
       }
     } else if (node.IsSequence()) {
       std::size_t k = 0;
-      for (const auto& item : node) pending.emplace_back(item, where + "[" + std::to_string(k++) + "]");
+      for (const auto& item : node) {
+        steps.push_back({at, "[" + std::to_string(k++) + "]"});
+        pending.emplace_back(item, static_cast<long>(steps.size()) - 1);
+      }
     }
   }
 }
@@ -63,22 +66,24 @@ void rejectRepeatedKeys(const YAML::Node& root, const std::string& path) {
 }  // namespace
 
 YAML::Node loadYamlDocument(const std::string& text, const std::string& path, const std::string& kind) {
-  // YAML::Load reads the first document only; the parser's events show what follows. Not
-  // YAML::LoadAll: where the parser cannot go on (a stray ',' at the top) it starts empty documents
-  // at the same place for ever (yaml-cpp 0.7, found by libFuzzer). At most three are asked for.
+  // The parser's events first (YamlAliasGuard): they say where each document starts and refuse
+  // self-referencing aliases and alias bombs before anything is expanded. YAML::Load reads the
+  // first document only. Not YAML::LoadAll: where the parser cannot go on (a stray ',' at the top)
+  // it starts empty documents at the same place for ever (yaml-cpp 0.7, found by libFuzzer). At
+  // most three are asked for.
   YAML::Node root;
-  DocumentStarts starts;
+  YamlAliasGuard guard(path, kMaxYamlNodes);
   try {
-    root = YAML::Load(text);
     std::istringstream in(text);
     YAML::Parser parser(in);
-    while (starts.marks.size() < 3 && parser.HandleNextDocument(starts)) {
+    while (guard.documentStarts().size() < 3 && parser.HandleNextDocument(guard)) {
     }
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(path, e.mark.line + 1, "",
                      "not valid YAML (no field: the line is as close as the parser gets): " + e.msg);
   }
-  const auto& marks = starts.marks;
+  const auto& marks = guard.documentStarts();
   for (std::size_t k = 1; k < marks.size(); ++k)
     if (marks[k].pos == marks[k - 1].pos)
       throw InputError(path, marks[k].line + 1, "",

@@ -1,6 +1,7 @@
 // One YAML input document (model/yaml_document.hpp): what yaml-cpp lets through silently — a key
 // given twice, a second document — is an InputError at the line where it happens; aliases that
-// multiply a short text are refused by count, not walked for ever.
+// refer to themselves or multiply a short text are refused at the alias, before anything expands
+// them (issue 25: `a: &a [*a]` hung simulate and alpha).
 #include "model/yaml_document.hpp"
 
 #include <gtest/gtest.h>
@@ -90,6 +91,38 @@ TEST(YamlDocument, AliasesThatMultiplyAreRefusedByCount) {
   }
   const Refusal r = refusal(text);
   EXPECT_NE(r.what.find("more than " + std::to_string(ejtune::kMaxYamlNodes) + " nodes"), std::string::npos) << r.what;
+  // At the alias that passes the limit: levels 0..5 make 1.2e6 nodes, level 6's first alias *l5
+  // 1.1e6 more.
+  EXPECT_EQ(r.line, 7);
+  EXPECT_EQ(r.field, "l6[0]");
+  EXPECT_NE(r.what.find("the alias *l5"), std::string::npos) << r.what;
+}
+
+TEST(YamlDocument, ASelfReferencingAliasIsRefusedAtItsLineAndField) {
+  Refusal r = refusal("name: x\na: &a [*a]\n");
+  EXPECT_EQ(r.line, 2);
+  EXPECT_EQ(r.field, "a[0]");
+  EXPECT_NE(r.what.find("the alias *a stands inside the node it names"), std::string::npos) << r.what;
+  // Through a mapping, two levels down, and in a block list.
+  r = refusal("top: &t\n  inner:\n    k: [1, *t]\n");
+  EXPECT_EQ(r.line, 3);
+  EXPECT_EQ(r.field, "top.inner.k[1]");
+  r = refusal("links:\n  - &l {length: 1}\n  - {length: 1, child: *l}\n  - &m [2, *m]\n");
+  EXPECT_EQ(r.line, 4);
+  EXPECT_EQ(r.field, "links[2][1]");
+}
+
+TEST(YamlDocument, AliasesThatRepeatAFiniteNodeAreRead) {
+  const YAML::Node root =
+      loadYamlDocument("ones: &ones [1, 1, 1]\nstiffness: *ones\nlinks: [&l {m: 2}, *l, *l]\n", "in.yaml", "test file");
+  EXPECT_EQ(root["stiffness"].size(), 3u);
+  EXPECT_EQ(root["links"][2]["m"].as<int>(), 2);
+  // An anchor given again names the newer node from there on.
+  const YAML::Node again = loadYamlDocument("a: &x [1]\nb: *x\nc: &x [2, 3]\nd: *x\n", "in.yaml", "test file");
+  EXPECT_EQ(again["b"].size(), 1u);
+  EXPECT_EQ(again["d"].size(), 2u);
+  // Inside the node of its new anchor the name is that node already (as yaml-cpp reads it): a cycle.
+  EXPECT_NE(refusal("a: &x [1]\nb: &x [*x]\n").what.find("self-reference"), std::string::npos);
 }
 
 }  // namespace

@@ -131,6 +131,34 @@ expect_bad "verify --random 100000" "--random" "at most 1000" -- verify "$SEED" 
 expect_bad "alpha --samples 1e9" "--samples" "at most 1e+08" -- alpha "$SEED" --samples 1e9 --max-seconds 1e9
 expect_bad "usage error: unknown flag" "--no-such-flag" -- simulate "$SEED" "${GAINS[@]}" "${RUN[@]}" --no-such-flag
 
+# --- Bounded parsing (issue 25), each within 10 s: a self-referencing alias hung simulate and
+# alpha; aliases repeating aliases would expand to 10^10 nodes.
+{ cat "$SEED"; printf 'a: &a [*a]\n'; } > "$WORK/self-alias.yaml"
+line="$(wc -l < "$WORK/self-alias.yaml")"
+EXPECT_SECONDS=10 expect_bad "arm with a self-referencing alias, simulate" "self-alias.yaml:$line: field 'a[0]'" \
+  "self-reference" -- simulate "$WORK/self-alias.yaml" "${GAINS[@]}" "${RUN[@]}"
+EXPECT_SECONDS=10 expect_bad "arm with a self-referencing alias, alpha" "self-alias.yaml:$line: field 'a[0]'" \
+  "self-reference" -- alpha "$WORK/self-alias.yaml"
+printf 'kp: &k [600, *k, 400]\nkd: 200\nbeta: 0.47\n' > "$WORK/gains-alias.yaml"
+EXPECT_SECONDS=10 expect_bad "gains file with a self-referencing alias" "gains-alias.yaml:1: field 'kp[1]'" \
+  "the alias *k" -- simulate "$SEED" --gains "$WORK/gains-alias.yaml" "${RUN[@]}"
+printf -- '- &s {q0: [0, 0, 0], qd: *s}\n' > "$WORK/scenario-alias.yaml"
+EXPECT_SECONDS=10 expect_bad "scenario file with a self-referencing alias" "scenario-alias.yaml:1: field '[0].qd'" \
+  "self-reference" -- verify "$SEED" "${GAINS[@]}" --scenarios "$WORK/scenario-alias.yaml"
+printf 'q0: &w [[0, 1], *w, [0, 1]]\nqd: [[0, 1], [0, 1], [0, 1]]\n' > "$WORK/workspace-alias.yaml"
+EXPECT_SECONDS=10 expect_bad "workspace file with a self-referencing alias" "workspace-alias.yaml:1: field 'q0[1]'" \
+  "self-reference" -- verify "$SEED" "${GAINS[@]}" --workspace "$WORK/workspace-alias.yaml"
+python3 - "$SEED" > "$WORK/alias-bomb.yaml" <<'PY'
+import sys
+sys.stdout.write(open(sys.argv[1]).read())
+print("l0: &l0 [" + ", ".join(["lol"] * 10) + "]")
+for k in range(1, 10):
+    print("l%d: &l%d [%s]" % (k, k, ", ".join(["*l%d" % (k - 1)] * 10)))
+PY
+line="$(grep -n '^l6:' "$WORK/alias-bomb.yaml" | cut -d: -f1)"
+EXPECT_SECONDS=10 expect_bad "arm with an alias bomb" "alias-bomb.yaml:$line: field 'l6[0]'" "the alias *l5 expands" -- \
+  alpha "$WORK/alias-bomb.yaml"
+
 # --- The JSON error object names file, line and field separately.
 expect_bad "gains period: 0, JSON fields" "period0.yaml" -- simulate "$SEED" --gains "$WORK/period0.yaml" "${RUN[@]}"
 expect_json "JSON error file" 'j["error"]["file"].endswith("period0.yaml")' True

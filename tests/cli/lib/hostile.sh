@@ -16,7 +16,8 @@ print(eval(sys.argv[2]))' "$1" "$2"
 
 # expect_bad LABEL PATTERN... -- ARGS...: `ejtune ARGS --json --out DIR` must exit 2, print every
 # PATTERN (fixed strings) on stderr, print one JSON object {"error": {...}, "exit": 2} on stdout
-# whose message holds the first PATTERN, and create nothing at DIR. Runs under `timeout 60`.
+# whose message holds the first PATTERN, and create nothing at DIR. Runs under `timeout 60`, or
+# `timeout $EXPECT_SECONDS` when that is set (EXPECT_SECONDS=10 expect_bad ...: it must answer sooner).
 expect_bad() {
   local label="$1"
   shift
@@ -24,7 +25,7 @@ expect_bad() {
   while [[ "$1" != "--" ]]; do patterns+=("$1"); shift; done
   shift
   local out="$WORK/out-$RANDOM$RANDOM"
-  timeout 60 "$EJTUNE" "$@" --json --out "$out" > "$WORK/stdout" 2> "$WORK/stderr"
+  timeout "${EXPECT_SECONDS:-60}" "$EJTUNE" "$@" --json --out "$out" > "$WORK/stdout" 2> "$WORK/stderr"
   local rc=$?
   local why=""
   [[ $rc -eq 2 ]] || why+=" exit $rc (want 2);"
