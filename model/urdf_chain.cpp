@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
@@ -86,6 +87,13 @@ class ChainBuilder {
   UrdfChainInfo build(const UrdfDocument& model, double gravity, const std::vector<double>& rotor_mass) {
     const int root = model.root;
     if (root < 0) fail("has no root link");
+    // The links by name, once: UrdfDocument::link looks through them all, once per joint.
+    std::unordered_map<std::string, int> by_name;
+    for (int i = 0; i < static_cast<int>(model.links.size()); ++i) by_name.emplace(model.links[i].name, i);
+    const auto linkOf = [&](const std::string& name) {
+      const auto at = by_name.find(name);
+      return at == by_name.end() ? -1 : at->second;
+    };
     std::vector<SpatialJointDescription> joints;
     std::vector<double> lower, upper;
     std::vector<bool> limited;
@@ -111,7 +119,7 @@ class ChainBuilder {
         for (const int j : link.child_joints) {
           const UrdfJoint& joint = model.joints[j];
           const Placement origin = p.where.then(fromPose(joint.origin));
-          const int child = model.link(joint.child);
+          const int child = linkOf(joint.child);
           if (child < 0) fail(joint, "child", "joint '" + joint.name + "' names a missing child link");
           switch (joint.type) {
             case UrdfJoint::Type::fixed:
@@ -162,7 +170,7 @@ class ChainBuilder {
       effort.push_back(next->has_limit && next->effort > 0.0 ? next->effort : inf);
       velocity.push_back(next->has_limit && next->velocity > 0.0 ? next->velocity : inf);
       body = static_cast<int>(joints.size()) - 1;
-      group_root = model.link(next->child);
+      group_root = linkOf(next->child);
     }
     if (joints.empty()) fail("has no revolute or continuous joint");
     if (!rotor_mass.empty() && rotor_mass.size() != joints.size())

@@ -1,6 +1,8 @@
 // parseUrdf through the urdfdom plug-in (model/urdfdom/urdf_plugin.cpp).
 #include "model/urdf_document.hpp"
 
+#include <utility>
+
 #include "model/plugin.hpp"
 #include "model/xml_shape.hpp"
 
@@ -10,21 +12,37 @@
 
 namespace ejtune {
 
+namespace {
+
+// The first of the limits in urdf_document.hpp that `shape` passes: its line and the message ("" if none).
+std::pair<int, std::string> shapeProblem(const XmlShape& shape) {
+  const auto at = [](int line) { return "line " + std::to_string(line) + ": "; };
+  if (shape.max_depth > kUrdfMaxDepth)
+    return {shape.deepest_line, at(shape.deepest_line) + "XML elements nested deeper than " +
+                                    std::to_string(kUrdfMaxDepth) + " (a URDF needs about 5)"};
+  if (shape.count_line > 0)
+    return {shape.count_line, at(shape.count_line) + "more than " + std::to_string(kUrdfMaxElements) + " XML elements"};
+  if (shape.max_attributes > kUrdfMaxAttributes)
+    return {shape.widest_line, at(shape.widest_line) + "an element with " + std::to_string(shape.max_attributes) +
+                                   " attributes, more than " + std::to_string(kUrdfMaxAttributes) +
+                                   " (a URDF element has at most 6)"};
+  return {0, ""};
+}
+
+}  // namespace
+
 UrdfDocument parseUrdf(const std::string& text) {
-  // Refused before the recursive XML reader sees them (model/xml_shape.hpp). A real robot's URDF
-  // nests about 5 deep (robot > link > visual > geometry > mesh) and has at most a few thousand
-  // elements; the limits leave a wide margin.
-  const XmlShape shape = measureXml(text, kUrdfMaxElements);
-  if (shape.max_depth > kUrdfMaxDepth || shape.count_line > 0) {
+  // Refused before the XML reader under urdfdom sees them (model/xml_shape.hpp): it recurses
+  // into the nesting and is quadratic in an element's attributes. A real robot's URDF nests about
+  // 5 deep (robot > link > visual > geometry > mesh), has at most a few thousand elements and 6
+  // attributes on one (<inertia>); the limits leave a wide margin.
+  const auto [line, problem] = shapeProblem(measureXml(text, kUrdfMaxElements));
+  if (!problem.empty()) {
     UrdfDocument doc;
     doc.valid = false;
     doc.xml_error = true;
-    doc.error_line = shape.max_depth > kUrdfMaxDepth ? shape.deepest_line : static_cast<int>(shape.count_line);
-    doc.messages = shape.max_depth > kUrdfMaxDepth
-                       ? "line " + std::to_string(shape.deepest_line) + ": XML elements nested deeper than " +
-                             std::to_string(kUrdfMaxDepth) + " (a URDF needs about 5)"
-                       : "line " + std::to_string(shape.count_line) + ": more than " +
-                             std::to_string(kUrdfMaxElements) + " XML elements";
+    doc.error_line = line;
+    doc.messages = problem;
     return doc;
   }
   static const PluginSpec spec{"libejtune_urdfdom.so", "EJTUNE_URDF_PLUGIN", EJTUNE_URDF_PLUGIN_BUILD_PATH,

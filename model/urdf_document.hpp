@@ -63,11 +63,13 @@ struct UrdfDocument {
 /// Parses URDF text with urdfdom (through its plug-in; see model/plugin.hpp). Never throws for
 /// bad URDF: `valid` is false and `messages` says why. Throws std::runtime_error if the plug-in
 /// cannot be loaded.
-/// XML deeper than kUrdfMaxDepth or with more than kUrdfMaxElements elements is refused (not valid,
-/// with the line) before urdfdom parses it.
+/// XML deeper than kUrdfMaxDepth, with more than kUrdfMaxElements elements or with an element of
+/// more than kUrdfMaxAttributes attributes is refused (not valid, with the line) before urdfdom
+/// parses it: the time to read a URDF is then linear in its size.
 UrdfDocument parseUrdf(const std::string& text);
 inline constexpr int kUrdfMaxDepth = 64;
 inline constexpr long kUrdfMaxElements = 100000;
+inline constexpr long kUrdfMaxAttributes = 256;
 
 inline constexpr int kUrdfPluginVersion = 3;  // 2: joint effort and velocity; 3: lines
 using UrdfPluginParse = void (*)(const std::string&, UrdfDocument&);

@@ -1,6 +1,37 @@
 #include "model/xml_shape.hpp"
 
 namespace ejtune {
+namespace {
+
+// A start tag from text[i] = '<': the index of its '>' (or the end of the text) outside quoted
+// attribute values, its attributes (each a '=' outside quotes), the newlines it spans counted.
+struct StartTag {
+  std::size_t end = 0;
+  long attributes = 0;
+};
+
+StartTag scanStartTag(const std::string& text, std::size_t i, int& line) {
+  StartTag tag;
+  std::size_t k = i + 1;
+  char quote = 0;
+  for (; k < text.size(); ++k) {
+    const char d = text[k];
+    if (d == '\n') ++line;
+    if (quote) {
+      if (d == quote) quote = 0;
+    } else if (d == '"' || d == '\'') {
+      quote = d;
+    } else if (d == '=') {
+      ++tag.attributes;
+    } else if (d == '>') {
+      break;
+    }
+  }
+  tag.end = k;
+  return tag;
+}
+
+}  // namespace
 
 XmlShape measureXml(const std::string& text, long element_limit) {
   XmlShape shape;
@@ -27,31 +58,20 @@ XmlShape measureXml(const std::string& text, long element_limit) {
       if (depth > 0) --depth;
       i = skipTo(i + 2, ">");
     } else {
-      // A start tag: find its end, outside quoted attribute values.
-      std::size_t k = i + 1;
-      char quote = 0;
-      for (; k < n; ++k) {
-        const char d = text[k];
-        if (d == '\n') ++line;
-        if (quote) {
-          if (d == quote) quote = 0;
-        } else if (d == '"' || d == '\'') {
-          quote = d;
-        } else if (d == '>') {
-          break;
-        }
+      const int start_line = line;
+      const StartTag tag = scanStartTag(text, i, line);
+      if (tag.attributes > shape.max_attributes) {
+        shape.max_attributes = tag.attributes;
+        shape.widest_line = start_line;
       }
-      const bool self_closing = k < n && k > i + 1 && text[k - 1] == '/';
+      const bool self_closing = tag.end < n && tag.end > i + 1 && text[tag.end - 1] == '/';
       ++shape.elements;
       if (shape.elements > element_limit && shape.count_line == 0) shape.count_line = line;
-      if (!self_closing) {
-        ++depth;
-        if (depth > shape.max_depth) {
-          shape.max_depth = depth;
-          shape.deepest_line = line;
-        }
+      if (!self_closing && ++depth > shape.max_depth) {
+        shape.max_depth = depth;
+        shape.deepest_line = line;
       }
-      i = k + 1;
+      i = tag.end + 1;
     }
   }
   return shape;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -114,6 +115,18 @@ TEST(XmlShape, CountsDepthAndElementsWithoutRecursion) {
   EXPECT_EQ(measureXml(deep, 1000000).max_depth, 100000);
   const XmlShape many = measureXml("<r>\n<a/>\n<a/>\n<a/>\n</r>\n", 3);
   EXPECT_EQ(many.count_line, 4);  // the fourth element, on line 4
+}
+
+// TinyXML (under urdfdom) is quadratic in the attributes of one element: they are counted first.
+TEST(XmlShape, CountsTheMostAttributesOnOneElementAndItsLine) {
+  const XmlShape s = measureXml("<robot name=\"a=b\">\n<link name='l' x=\"1\"\n y=\"2\"/>\n<joint a=\"1\"/>\n</robot>\n", 100);
+  EXPECT_EQ(s.max_attributes, 3);  // '=' inside quotes is no attribute
+  EXPECT_EQ(s.widest_line, 2);     // where the element starts
+  std::string wide = "<robot";
+  for (int k = 0; k < 100000; ++k) wide += " a" + std::to_string(k) + "=\"0\"";
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(measureXml(wide + ">\n</robot>\n", 100).max_attributes, 100000);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
 TEST(ExpressionDepth, NestingUpToTheLimitEvaluatesBeyondItIsAnError) {

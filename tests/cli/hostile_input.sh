@@ -132,7 +132,8 @@ expect_bad "alpha --samples 1e9" "--samples" "at most 1e+08" -- alpha "$SEED" --
 expect_bad "usage error: unknown flag" "--no-such-flag" -- simulate "$SEED" "${GAINS[@]}" "${RUN[@]}" --no-such-flag
 
 # --- Bounded parsing (issue 25), each within 10 s: a self-referencing alias hung simulate and
-# alpha; aliases repeating aliases would expand to 10^10 nodes.
+# alpha; aliases repeating aliases would expand to 10^10 nodes; a URDF element with 90 000
+# attributes took ~50 s (TinyXML looks each new attribute up among the others).
 { cat "$SEED"; printf 'a: &a [*a]\n'; } > "$WORK/self-alias.yaml"
 line="$(wc -l < "$WORK/self-alias.yaml")"
 EXPECT_SECONDS=10 expect_bad "arm with a self-referencing alias, simulate" "self-alias.yaml:$line: field 'a[0]'" \
@@ -158,6 +159,16 @@ PY
 line="$(grep -n '^l6:' "$WORK/alias-bomb.yaml" | cut -d: -f1)"
 EXPECT_SECONDS=10 expect_bad "arm with an alias bomb" "alias-bomb.yaml:$line: field 'l6[0]'" "the alias *l5 expands" -- \
   alpha "$WORK/alias-bomb.yaml"
+python3 -c '
+import sys
+attributes, size = [], 0
+while size < 1000000:
+    attributes.append(" a%d=\"0\"" % len(attributes))
+    size += len(attributes[-1])
+sys.stdout.write("<robot name=\"r\"%s>\n<link name=\"l0\"/>\n</robot>\n" % "".join(attributes))' > "$WORK/wide.urdf"
+urdf_arm wide.yaml wide.urdf
+EXPECT_SECONDS=10 expect_bad "URDF of 1 MB with 90 000 attributes on one element" "wide.urdf" "line 1: an element with" \
+  "more than 256" -- alpha "$WORK/wide.yaml"
 
 # --- The JSON error object names file, line and field separately.
 expect_bad "gains period: 0, JSON fields" "period0.yaml" -- simulate "$SEED" --gains "$WORK/period0.yaml" "${RUN[@]}"
