@@ -77,13 +77,16 @@ int run(const AlphaFlags& f) {
   const AlphaOptions options = parseOptions(f);
   if (options.box_bound == AlphaOptions::BoxBound::planar_structure && !arm.planar())
     throw InputError("--bound", 0, "--bound", "planar needs a planar arm");
-  const std::string out = prepareOutDir(f.output);
+  const std::string out = checkOutDir(f.output);
   endRunOnInterrupt("alpha", f.output, "before the bracket was final; nothing was written (--max-seconds ends it early "
                                        "with the bracket reached)");
   const AlphaResult result = computeAlpha(arm, options);
   restoreInterrupt();
   const nlohmann::json json = {{"alpha", result.toJson()}};
-  if (!out.empty()) writeFileAtomically(out + "/alpha.json", jsonText(json) + "\n");
+  if (!out.empty()) {
+    makeOutDir(out);
+    writeFileAtomically(out + "/alpha.json", jsonText(json) + "\n");
+  }
   emit(f.output, json, result.fullReport());
   return kSuccess;
 }

@@ -73,13 +73,14 @@ int run(const CheckFlags& f) {
   options.global_gain = !f.no_global;
   options.alpha_options.progress = f.progress.show(false);
   if (const auto problem = options.problem()) throw flagError(*problem);  // CheckOptions' rules
-  const std::string out = prepareOutDir(f.output);
+  const std::string out = checkOutDir(f.output);
 
   endRunOnInterrupt("check", f.output, "before the checks were done; nothing was written");
   const CheckResult result = runCheck(arm, set.gains, options);
   restoreInterrupt();
   const nlohmann::json json = result.toJson();
   if (!out.empty()) {
+    makeOutDir(out);
     writeFileAtomically(out + "/check.json", jsonText(json) + "\n");
     std::cerr << "check: wrote " << out << "/check.json\n";
   }

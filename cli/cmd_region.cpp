@@ -242,7 +242,7 @@ int run(const RegionFlags& f) {
     } else {
       OutputFlags o = f.output;
       o.out_dir = out;
-      prepareOutDir(o);
+      prepareOutDir(o);  // the journal takes each point as it arrives
     }
     if (resuming && out != f.resume && std::filesystem::exists(std::filesystem::path(f.resume) / kRegionJournal)) {
       // Continuing into another directory: it starts with the resumed points.

@@ -18,7 +18,7 @@ struct ReproduceFlags {
 
 int run(const ReproduceFlags& f) {
   if (f.threads < 1) throw InputError("--threads", 0, "--threads", "must be at least 1");
-  const std::string out = prepareOutDir(f.output);
+  const std::string out = checkOutDir(f.output);
   ReproduceOptions options;
   options.threads = static_cast<int>(clampThreads(static_cast<unsigned>(f.threads), "--threads"));
   options.record_series = true;  // the last-period measures need the series, figures or not
@@ -31,6 +31,7 @@ int run(const ReproduceFlags& f) {
   }
   nlohmann::json json = result.toJson();
   if (!out.empty()) {
+    makeOutDir(out);
     const auto figures = writeReproduceReport(result, out);
     if (interruptRequested()) {
       return reportInterrupted(f.output, "reproduce: interrupted (Ctrl-C) while rendering the figures; the scenario JSON "

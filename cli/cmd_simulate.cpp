@@ -91,7 +91,7 @@ int run(const SimulateFlags& f) {
   const ElasticJointPlant plant(arm, parseDriveModel(f.run.model));
   auto controller = makeController(f.run.controller, set, qd, ki, plant);
   warnAboutController(f, set, arm.sampling);
-  const std::string out = prepareOutDir(f.output);
+  const std::string out = checkOutDir(f.output);
   options.record_series = !out.empty();
 
   const auto started = std::chrono::steady_clock::now();
@@ -108,6 +108,7 @@ int run(const SimulateFlags& f) {
 
   nlohmann::json json = result.toJson();
   if (!out.empty()) {
+    makeOutDir(out);
     result.series.writeCsv(out + "/timeseries.csv", qd);
     writeFileAtomically(out + "/summary.json", jsonText(json) + "\n");
     const auto figures = writeSimulationReport(out, result, plant, qd, "ejtune simulate " + f.arm.path);

@@ -62,6 +62,7 @@ int interrupted(const TuneFlags& f, const TuneResult& result, nlohmann::json jso
   const bool kept = json.contains("gains");
   std::string message = "tune: interrupted (Ctrl-C) " + result.interrupted + "; ";
   if (kept && !out.empty()) {
+    makeOutDir(out);
     writeGainSet(out + "/gains.yaml", result.gains);
     writeFileAtomically(out + "/tune.json", jsonText(json) + "\n");
     writeScenarioFile(out + "/scenarios.yaml", scenarios);
@@ -185,7 +186,7 @@ int run(const TuneFlags& f) {
     std::cerr << "tune: " << executor.ranks() << " ranks; on Ctrl-C the best gains so far are kept if rank 0 writes "
               << "them before mpirun's SIGKILL (odls_base_sigkill_timeout, 1 s by default)\n";
   }
-  const std::string out = prepareOutDir(f.output);
+  const std::string out = checkOutDir(f.output);
 
   // Ctrl-C: the stage running ends at its next check (a simulation step, a stage-2 candidate),
   // and what was finished is kept: the best gains so far, unverified, written like a result but
@@ -206,6 +207,7 @@ int run(const TuneFlags& f) {
   const bool plant_table = result.robustness && result.robustness->plants;
   if (!out.empty()) {
     try {
+      makeOutDir(out);
       writeGainSet(out + "/gains.yaml", result.gains);
       writeFileAtomically(out + "/tune.json", jsonText(json) + "\n");
       writeScenarioFile(out + "/scenarios.yaml", result.tuning_scenarios.empty() ? scenarios : result.tuning_scenarios);

@@ -67,7 +67,7 @@ int run(const VerifyFlags& f) {
   // rank 0 alone writes files and prints.
   ThreadPool pool(clampThreads(f.threads > 0 ? f.threads : threadsPerRank(), "--threads"));
   TaskExecutor executor(pool);
-  const std::string out = executor.root() ? prepareOutDir(f.output) : std::string();
+  const std::string out = executor.root() ? checkOutDir(f.output) : std::string();
 
   endRunOnInterrupt("verify", f.output, "before every scenario was run; nothing was written");
   const VerificationResult result = verifyGains(plant, set, scenarios, {}, options, executor);
@@ -89,6 +89,7 @@ int run(const VerifyFlags& f) {
   if (plants) json["plants"] = plants->toJson();
   json[kRanksKey] = executor.ranks();
   if (!out.empty()) {
+    makeOutDir(out);
     writeFileAtomically(out + "/verification.json", jsonText(json) + "\n");
     writeScenarioFile(out + "/scenarios.yaml", scenarios);
     if (plants) writeFileAtomically(out + "/plants.csv", plants->table());

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "model/arm_file.hpp"
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
@@ -48,12 +50,36 @@ int reportInterrupted(const OutputFlags& flags, const std::string& message) {
   return 130;
 }
 
-std::string prepareOutDir(const OutputFlags& flags) {
+std::string checkOutDir(const OutputFlags& flags) {
   if (flags.out_dir.empty()) return "";
+  namespace fs = std::filesystem;
+  const auto refuse = [&](const std::string& why) {
+    throw InputError(flags.out_dir, 0, "--out", "cannot create the directory: " + why);
+  };
   std::error_code ec;
-  std::filesystem::create_directories(flags.out_dir, ec);
-  if (ec) throw InputError(flags.out_dir, 0, "--out", "cannot create the directory: " + ec.message());
+  fs::path at = fs::absolute(flags.out_dir, ec).lexically_normal();
+  if (ec) refuse(ec.message());
+  // The nearest part of the path that exists (DIR itself, or a parent) must be a directory we may write into.
+  while (!fs::exists(at, ec)) {
+    if (!at.has_relative_path() || at.parent_path() == at) break;
+    at = at.parent_path();
+  }
+  if (!fs::is_directory(at, ec)) refuse(at.string() + " exists and is not a directory");
+  if (::access(at.c_str(), W_OK | X_OK) != 0) refuse(at.string() + " is not writable");
   return flags.out_dir;
+}
+
+void makeOutDir(const std::string& dir) {
+  if (dir.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir, 0, "--out", "cannot create the directory: " + ec.message());
+}
+
+std::string prepareOutDir(const OutputFlags& flags) {
+  const std::string dir = checkOutDir(flags);
+  makeOutDir(dir);
+  return dir;
 }
 
 void addProgressFlags(CLI::App* sub, ProgressFlags& flags) {

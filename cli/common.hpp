@@ -36,7 +36,14 @@ void restoreInterrupt();
 /// error object {"error": {"message": ..}, "exit": 130} on stdout. Returns 130.
 int reportInterrupted(const OutputFlags& flags, const std::string& message);
 
-/// Creates --out DIR (and parents) once all input has been checked; returns it ("" if none).
+/// --out DIR checked, not created (issue 25: an exit 2 leaves no directory behind): InputError
+/// when it is a file, lies under one, or its nearest existing parent is not writable. Returns it
+/// ("" if none). The run then makes it with makeOutDir just before it writes its first file, so
+/// input found bad while the run goes (an α too small for the stiffness, say) leaves nothing.
+std::string checkOutDir(const OutputFlags& flags);
+/// Creates `dir` and its parents ("" does nothing); InputError naming --out when it cannot.
+void makeOutDir(const std::string& dir);
+/// checkOutDir, then makeOutDir: for a run whose result is in hand (nothing left to find bad).
 std::string prepareOutDir(const OutputFlags& flags);
 
 /// --progress and --quiet, on every subcommand (each has its own default).

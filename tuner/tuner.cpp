@@ -149,8 +149,9 @@ bool alphaStep(const Arm& arm, const TuneOptions& options, TuneResult& result, c
   }
   if (!std::isfinite(arm.drives.stiffness.minCoeff() / result.alpha) || !(result.alpha > 0.0))
     throw InputError(options.alpha ? "--alpha" : arm.source_file, 0, options.alpha ? "--alpha" : "gravity",
-                     "α = " + std::to_string(result.alpha) +
-                         ": no gravity torque to learn (give --alpha to tune the loop anyway)");
+                     "α = " + formatNumber(result.alpha) +
+                         (options.alpha ? ": too small, λ_min(K)/α overflows"
+                                        : ": no gravity torque to learn (give --alpha to tune the loop anyway)"));
   return true;
 }
 

@@ -170,6 +170,11 @@ urdf_arm wide.yaml wide.urdf
 EXPECT_SECONDS=10 expect_bad "URDF of 1 MB with 90 000 attributes on one element" "wide.urdf" "line 1: an element with" \
   "more than 256" -- alpha "$WORK/wide.yaml"
 
+# --- No --out directory on an exit 2 found while the run goes (issue 25): α too small for the
+# stiffness is known once the run has the arm's K.
+expect_bad "check --alpha 1e-320" "--alpha" -- check "$SEED" "${GAINS[@]}" --alpha 1e-320
+expect_bad "tune --alpha 1e-320" "--alpha" -- tune "$SEED" --alpha 1e-320 --random 1 --holdout 1 --evaluations 6
+
 # --- The JSON error object names file, line and field separately.
 expect_bad "gains period: 0, JSON fields" "period0.yaml" -- simulate "$SEED" --gains "$WORK/period0.yaml" "${RUN[@]}"
 expect_json "JSON error file" 'j["error"]["file"].endswith("period0.yaml")' True
