@@ -1,11 +1,13 @@
 #include "reports/report_page.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "model/input_error.hpp"
 #include "model/output_file.hpp"
@@ -51,24 +53,47 @@ std::string htmlEscape(const std::string& text) {
   return out;
 }
 
-// Markdown renders inline HTML: user text (an arm name, a path) is HTML-escaped there too.
-std::string markdownText(const std::string& text) { return htmlEscape(text); }
-
+// Markdown renders inline HTML, and its own syntax makes links, images, emphasis and code: in user
+// text (an arm name, a path) '<', '>', '&' and '"' are HTML entities, as on the HTML page, and what
+// would start Markdown's inline syntax is backslash-escaped, so that "[x](javascript:..)" or
+// "__init__" shows as typed. Only what can act is escaped, so that the page's own text stays
+// readable as plain text: a ']' before '(' or '[' (no link or image can close), '_' not between
+// letters ("q_d" is no emphasis), and \ ` * # | ~ everywhere. A newline becomes a space (a
+// paragraph renders one as a space anyway; on a line of its own the text could start a heading).
 std::string markdownLine(const std::string& text) {
-  std::string out = htmlEscape(text);
-  for (char& c : out)
-    if (c == '\n' || c == '\r') c = ' ';  // a newline would end a table row or a heading
-  return out;
-}
-
-std::string markdownLabel(const std::string& text) {
+  const std::string html = htmlEscape(text);
+  const auto letter = [&](std::size_t k) {  // UTF-8 bytes of letters count as letters
+    return k < html.size() && (std::isalnum(static_cast<unsigned char>(html[k])) || (html[k] & 0x80));
+  };
   std::string out;
-  for (char c : markdownLine(text)) {
-    if (c == '[' || c == ']' || c == '\\') out += '\\';
+  for (std::size_t k = 0; k < html.size(); ++k) {
+    const char c = html[k];
+    if (c == '\n' || c == '\r') {
+      out += ' ';
+      continue;
+    }
+    const bool acts = std::string_view("\\`*#|~").find(c) != std::string_view::npos ||
+                      (c == '_' && !(k > 0 && letter(k - 1) && letter(k + 1))) ||
+                      (c == ']' && k + 1 < html.size() && (html[k + 1] == '(' || html[k + 1] == '['));
+    if (acts) out += '\\';
     out += c;
   }
   return out;
 }
+
+std::string markdownText(const std::string& text) {
+  // Where a paragraph starts, "- ", "+ ", "= ", "1. ", "[x]: url" or four spaces would make a
+  // list, a heading's underline, a link definition or code of it.
+  std::string out = markdownLine(text);
+  out.erase(0, std::min(out.find_first_not_of(' '), out.size()));
+  std::size_t digits = 0;
+  while (digits < out.size() && std::isdigit(static_cast<unsigned char>(out[digits]))) ++digits;
+  if (digits > 0 && digits < out.size() && (out[digits] == '.' || out[digits] == ')')) out.insert(digits, "\\");
+  else if (!out.empty() && std::string_view("-+=[").find(out[0]) != std::string_view::npos) out.insert(0, "\\");
+  return out;
+}
+
+std::string markdownLabel(const std::string& text) { return markdownLine(text); }
 
 std::string base64Encode(const std::string& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -135,11 +160,7 @@ void ReportPage::table(const std::vector<std::string>& header, const std::vector
   }
   html_body_ += "</table>\n";
   if (html_only_) return;
-  auto cell = [](const std::string& text) {
-    std::string out;
-    for (char c : markdownLine(text)) out += c == '|' ? std::string("\\|") : std::string(1, c);
-    return out;
-  };
+  const auto cell = [](const std::string& text) { return markdownLine(text); };  // '|' escaped there
   markdown_ += "|";
   for (const auto& h : header) markdown_ += " " + cell(h) + " |";
   markdown_ += "\n|";

@@ -39,11 +39,13 @@ class ReportPage {
 };
 
 std::string htmlEscape(const std::string& text);
-/// User text in Markdown: HTML-escaped (Markdown passes inline HTML through).
-std::string markdownText(const std::string& text);
-/// The same on one line (headings, table cells): newlines become spaces.
+/// User text on one line of Markdown (headings, table cells): HTML-escaped as on the HTML page
+/// (Markdown passes inline HTML through), what would start Markdown's inline syntax (a link, an
+/// image, emphasis, code) backslash-escaped, newlines made spaces. It then reads as typed.
 std::string markdownLine(const std::string& text);
-/// The same inside [ ] (an image's alt text): brackets and backslashes escaped.
+/// The same as a paragraph: nor does its start make a list, a heading or code.
+std::string markdownText(const std::string& text);
+/// The same inside [ ] (an image's alt text).
 std::string markdownLabel(const std::string& text);
 std::string base64Encode(const std::string& bytes);
 

@@ -134,5 +134,31 @@ TEST(ReportsPage, UserTextCannotBreakAMarkdownTableOrFence) {
   EXPECT_NE(md.find("````\na ``` inside\n````"), std::string::npos) << md;  // a longer fence
 }
 
+// Markdown has syntax of its own besides inline HTML (issue 25): a name that is a link, an image,
+// emphasis, code or a heading shows as typed, not as what it spells.
+TEST(ReportsPage, UserTextMakesNoLinkImageEmphasisOrHeadingInMarkdown) {
+  const std::string name = "[x](javascript:alert(1)) ![i](http://e/t.png) __init__ *b* `c` ~~s~~ #h <b>";
+  ReportPage page(name);
+  page.heading(name);
+  page.paragraph(name);
+  page.paragraph("1. not a list\n# nor a heading\n    nor code");
+  page.paragraph("- nor an item");
+  page.table({"key", "value"}, {{"name", name}});
+  const std::string md = page.markdown();
+  const std::string escaped =
+      "[x\\](javascript:alert(1)) ![i\\](http://e/t.png) \\_\\_init\\_\\_ \\*b\\* \\`c\\` \\~\\~s\\~\\~ \\#h &lt;b&gt;";
+  EXPECT_NE(md.find("# " + escaped + "\n"), std::string::npos) << md;      // the title
+  EXPECT_NE(md.find("## " + escaped + "\n"), std::string::npos) << md;     // a heading
+  EXPECT_NE(md.find("\n\\" + escaped + "\n"), std::string::npos) << md;  // a paragraph: no "[x]: url" either
+  EXPECT_NE(md.find("| name | " + escaped + " |"), std::string::npos) << md;
+  for (std::size_t at = md.find("]("); at != std::string::npos; at = md.find("](", at + 1))
+    EXPECT_EQ(md[at - 1], '\\') << "a link or an image at " << at << ": " << md;
+  // The page's own text stays plain where nothing can act: "t [s]", "q_d".
+  page.paragraph("t [s], q_d, ρ_local");
+  EXPECT_NE(page.markdown().find("\nt [s], q_d, ρ_local\n"), std::string::npos) << page.markdown();
+  EXPECT_NE(md.find("\n1\\. not a list \\# nor a heading     nor code\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("\n\\- nor an item\n"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace ejtune
