@@ -14,6 +14,11 @@ std::optional<OptionProblem> CheckOptions::problem() const {
     return OptionProblem{"static_map.tolerance", "tol", "must be a positive finite number"};
   if (static_map.max_iterations < 1)
     return OptionProblem{"static_map.max_iterations", "iterations", "must be a whole number ≥ 1"};
+  if (static_map.max_iterations > kMaxStaticIterations)
+    return OptionProblem{"static_map.max_iterations", "iterations",
+                         "at most " + std::to_string(kMaxStaticIterations) +
+                             " (each iteration is kept and listed; a sequence that has not met its tolerance by "
+                             "then will not)"};
   if (!(conditions.reduction > 0.0 && conditions.reduction < 1.0))
     return OptionProblem{"conditions.reduction", "reduction", "must be between 0 and 1"};
   if (global.samples < 1) return OptionProblem{"global.samples", "samples", "must be a whole number ≥ 1"};

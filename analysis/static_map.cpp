@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "analysis/simulation_result.hpp"  // toJsonArray
+#include "model/text_format.hpp"
 
 namespace ejtune {
 
@@ -121,6 +122,41 @@ NewtonOutcome minimizePotential(const IterationPotential& W, VecN q, const Equil
 // Uniform in [0, 1) from a 64-bit Mersenne Twister: the same numbers on every platform.
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
+// Whether iteration `now` repeats `before` to rounding (θ_d and u moved by a few ulps of their
+// size) with the error at the rounding floor: the sequence sits at its fixed point, and every
+// further iteration would repeat this one (issue 25: --tol 1e-300 asked for 10^9 of them).
+bool repeatsToRounding(const StaticIteration& before, const StaticIteration& now, double error_inf,
+                       const Eigen::VectorXd& q_desired) {
+  const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    const double scale = std::max({1.0, a.lpNorm<Eigen::Infinity>(), b.lpNorm<Eigen::Infinity>()});
+    return (a - b).lpNorm<Eigen::Infinity>() <= 64.0 * std::numeric_limits<double>::epsilon() * scale;
+  };
+  const double floor = 1e-9 * std::max(1.0, q_desired.lpNorm<Eigen::Infinity>());
+  return error_inf <= floor && same(before.theta_d, now.theta_d) && same(before.u, now.u);
+}
+
+// Whether the sequence ends at its last iteration (its error ‖q_d − q_i‖∞ given), and why.
+bool endsHere(StaticSequence& s, double err_inf, const StaticMapOptions& options) {
+  const int i = static_cast<int>(s.iterations.size());
+  if (!s.iterations.back().equilibrium.converged) {
+    s.stop_reason = "Newton did not converge at iteration " + std::to_string(i);
+  } else if (err_inf <= options.tolerance) {
+    s.converged = true;
+    s.iterations_to_tolerance = i;
+    s.stop_reason = "tolerance reached";
+  } else if (!(err_inf <= options.divergence_error)) {
+    s.diverged = true;
+    s.stop_reason = "diverged (error beyond " + std::to_string(options.divergence_error) + " rad)";
+  } else if (options.stop_at_fixed_point && i > 1 && repeatsToRounding(s.iterations[i - 2], s.iterations[i - 1], err_inf, s.q_desired)) {
+    s.stop_reason = "at its fixed point to rounding from iteration " + std::to_string(i) + " on (error " +
+                    formatNumber(err_inf, 3) +
+                    " rad): the tolerance is below what double precision reaches, further iterations repeat this one";
+  } else {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 Eigen::VectorXd seriesStiffness(const Eigen::VectorXd& stiffness, const IterativeGains& gains) {
@@ -209,23 +245,8 @@ StaticSequence iterateStaticMap(const Arm& arm, const IterativeGains& gains, con
     s.all_unique_proven = s.all_unique_proven && it.equilibrium.unique_proven;
     s.other_equilibrium_found = s.other_equilibrium_found || it.equilibrium.other_found;
     const double err_inf = (q_desired - it.q).lpNorm<Eigen::Infinity>();
-    const bool solved = it.equilibrium.converged;
     s.iterations.push_back(std::move(it));
-    if (!solved) {
-      s.stop_reason = "Newton did not converge at iteration " + std::to_string(i);
-      break;
-    }
-    if (err_inf <= options.tolerance) {
-      s.converged = true;
-      s.iterations_to_tolerance = i;
-      s.stop_reason = "tolerance reached";
-      break;
-    }
-    if (!(err_inf <= options.divergence_error)) {
-      s.diverged = true;
-      s.stop_reason = "diverged (error beyond " + std::to_string(options.divergence_error) + " rad)";
-      break;
-    }
+    if (endsHere(s, err_inf, options)) break;
     const StaticIteration& last = s.iterations.back();
     u = last.u;
     theta_d = last.theta_d;

@@ -84,10 +84,18 @@ struct StaticIteration {
   IterationEquilibrium equilibrium;
 };
 
+/// The longest static sequence asked for: each iteration is kept (and listed by `check`), and a
+/// sequence that has not met its tolerance by then is at its rounding floor or not contracting
+/// (ρ_local = 0.999 meets 1e-3 from 1 rad in ~7000 iterations).
+inline constexpr int kMaxStaticIterations = 10000;
+
 struct StaticMapOptions {
   double tolerance = 1e-3;       ///< stop once ‖q_d − q_i‖∞ ≤ tolerance [rad] (SPEC §2's default)
-  int max_iterations = 100;
+  int max_iterations = 100;      ///< at most kMaxStaticIterations
   double divergence_error = 1e3; ///< stop as diverged once ‖q_d − q_i‖∞ exceeds this [rad]
+  /// Stop once an iteration repeats the one before to rounding at an error at the rounding floor
+  /// (every further one would repeat it too); false runs every iteration up to the limit.
+  bool stop_at_fixed_point = true;
   EquilibriumOptions equilibrium;
 };
 
@@ -98,7 +106,7 @@ struct StaticSequence {
   bool converged = false;                ///< ‖q_d − q_i‖∞ ≤ tolerance reached
   std::optional<int> iterations_to_tolerance;
   bool diverged = false;
-  std::string stop_reason;
+  std::string stop_reason;                ///< "tolerance reached", "at its fixed point ...", ...
   bool all_stable = false;               ///< every rest point a strict local minimum (proven)
   bool all_unique_proven = false;        ///< every rest point proven unique
   bool other_equilibrium_found = false;  ///< some iteration had another stable rest point

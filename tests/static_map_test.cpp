@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "controller/iterative_controller.hpp"
+#include "analysis/check.hpp"
 #include "analysis/simulator.hpp"
 #include "analysis/static_map.hpp"
 #include "analysis/static_map_gain.hpp"
@@ -186,6 +187,7 @@ TEST(StaticMap, SequenceEqualsAHandWrittenFixedPointIteration) {
   for (const Case& c : cases) {
     StaticMapOptions options;
     options.tolerance = 0.0;  // run them all
+    options.stop_at_fixed_point = false;
     options.max_iterations = 12;
     const StaticSequence s = iterateStaticMap(toArm(c.h, c.K), gainsOf(c.kp, c.beta), c.q0, c.qd, NAN, options);
     const std::vector<HandStep> hand = handSequence(c.h, c.K, c.kp, c.beta, c.q0, c.qd, 12);
@@ -222,6 +224,29 @@ TEST(StaticMap, RhoLocalIsTheAsymptoticErrorRatio) {
     ASSERT_TRUE(s.observed_ratio.has_value());
     EXPECT_NEAR(*s.observed_ratio, s.rho_local, 2e-4);
   }
+}
+
+// Issue 25: --iterations 1e9 --tol 1e-300 kept 10^9 iterations (12 GB in two minutes, then out of
+// memory). A sequence at its rounding floor stops there, and no more than kMaxStaticIterations are asked for.
+TEST(StaticMap, AtItsRoundingFloorTheSequenceStopsInsteadOfRepeatingItself) {
+  StaticMapOptions options;
+  options.tolerance = 1e-300;
+  options.max_iterations = kMaxStaticIterations;
+  const StaticSequence s =
+      iterateStaticMap(seedArm(kHigh), gainsOf(Eigen::Vector3d(600, 500, 400), 0.47), kQd, kQd, NAN, options);
+  EXPECT_FALSE(s.converged);
+  EXPECT_FALSE(s.diverged);
+  EXPECT_LT(s.iterations.size(), 100u);  // about 30 to reach the floor
+  EXPECT_NE(s.stop_reason.find("at its fixed point to rounding"), std::string::npos) << s.stop_reason;
+  EXPECT_LT(s.iterations.back().error, 1e-12);
+
+  CheckOptions check;
+  check.static_map.max_iterations = kMaxStaticIterations;
+  EXPECT_FALSE(check.problem().has_value());
+  check.static_map.max_iterations = kMaxStaticIterations + 1;
+  ASSERT_TRUE(check.problem().has_value());
+  EXPECT_EQ(check.problem()->flag, "iterations");
+  EXPECT_NE(check.problem()->message.find("at most 10000"), std::string::npos) << check.problem()->message;
 }
 
 TEST(StaticMap, StiffJointsReduceToTheRigidArmScheme) {

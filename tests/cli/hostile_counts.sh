@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# User numbers never make an internal error (issue 25): a count, a resolution or a horizon that
+# would need more memory than a machine has is refused with exit 2 naming the flag and the
+# largest value that fits, or the run keeps only what its result needs. Each case answers within
+# `timeout`; outside a sanitizer build they also run under a 3-GB address-space limit, where an
+# unbounded allocation would end as "out of memory" (exit 1).
+# Usage: hostile_counts.sh EJTUNE SOURCE_DIR
+set -uo pipefail
+EJTUNE="$1"
+SRC="$2"
+WORK="$(mktemp -d "${TMPDIR:-/tmp}/hostile_counts.XXXXXX")"
+trap 'rm -rf "$WORK"' EXIT
+source "$SRC/tests/cli/lib/hostile.sh"
+SEED="$SRC/arms/seed-3r.yaml"
+GAINS=(--kp 600,500,400 --kd 200,200,200 --beta 0.47)
+SCEN=(--q0=-pi/2,0,0 --qd=pi/4,0,pi/2)
+PLANE=(--x kp_scale:0.5:1.5 --y kd_scale:0.5:1.5)
+if ldd "$EJTUNE" 2> /dev/null | grep libasan > /dev/null; then  # not grep -q: SIGPIPE + pipefail
+  echo "note: a sanitizer build: no address-space limit (AddressSanitizer cannot run under one)"
+else
+  ulimit -v 3000000
+fi
+
+# run LABEL SECONDS ARGS...: exit 0 within SECONDS, one JSON object on stdout.
+run() {
+  local label="$1" limit="$2"
+  shift 2
+  timeout "$limit" "$EJTUNE" "$@" > "$WORK/stdout" 2> "$WORK/stderr"
+  local rc=$?
+  [[ $rc -eq 0 ]] || { fail "$label: exit $rc: $(head -3 "$WORK/stderr")"; return 1; }
+  [[ "$(json_field "$WORK/stdout" 'type(j).__name__')" == dict ]] || fail "$label: stdout is not JSON"
+}
+
+# --- check: the static sequence kept every one of 10^9 iterations (12 GB in two minutes).
+EXPECT_SECONDS=10 expect_bad "check --iterations 1e9" "--iterations" "at most 10000" -- \
+  check "$SEED" "${GAINS[@]}" --qd=pi/4,0,pi/2 --iterations 1e9 --tol 1e-300
+run "check --iterations 10000 --tol 1e-300" 20 check "$SEED" "${GAINS[@]}" --qd=pi/4,0,pi/2 --iterations 10000 \
+  --tol 1e-300 --alpha 339.44 --no-global --json
+expect_json "a sequence at its rounding floor stops there" '"at its fixed point to rounding" in j["static"]["stop_reason"]' True
+expect_json "... after a few dozen iterations, not 10000" 'len(j["static"]["iterations"]) < 100' True
+
+finish
