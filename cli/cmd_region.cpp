@@ -16,6 +16,7 @@
 #include "model/input_error.hpp"
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
+#include "model/text_format.hpp"
 #include "reports/interrupt.hpp"
 #include "reports/progress_bar.hpp"
 #include "reports/region_horizon.hpp"
@@ -31,6 +32,7 @@ namespace {
 /// Wall-clock budget of one simulated point [s]; a point takes milliseconds to a second.
 constexpr double kRegionRunSeconds = 120.0;
 constexpr double kMaxRegionHorizon = 10000.0;  ///< longest --duration [s]
+constexpr std::size_t kMaxChosenPoints = 20;    ///< --point, repeated
 
 struct RegionFlags {
   ArmFlags arm;
@@ -107,6 +109,38 @@ std::string commandLine(const RegionFlags& f) {
   return s;
 }
 
+// The default horizon (8 updates and the settle window at the plane's longest period) must be one
+// region simulates (issue 25: --period 1e9 made it 1e10 s, and each point ran to its wall-clock
+// budget keeping its time series): beyond kMaxRegionHorizon the flag that sets that period is
+// refused, with the longest period (or dwell) that fits.
+void checkDefaultHorizon(const UpdateTrigger& longest, const RegionFlags& f, const RegionOptions& o) {
+  if (defaultRegionHorizon(longest) <= kMaxRegionHorizon) return;
+  const bool velocity = longest.kind == UpdateTrigger::Kind::velocity;
+  const auto horizonAt = [&](double value) {
+    UpdateTrigger t = longest;
+    (velocity ? t.min_dwell : t.period) = value;
+    return defaultRegionHorizon(t);
+  };
+  double fits = 0.0, beyond = velocity ? longest.min_dwell : longest.period;  // horizonAt is monotone
+  for (int k = 0; k < 100; ++k) {
+    const double middle = 0.5 * (fits + beyond);
+    (horizonAt(middle) <= kMaxRegionHorizon ? fits : beyond) = middle;
+  }
+  std::string flag = velocity ? "--min-dwell" : "--period";
+  bool axis_sets_it = false;
+  for (const auto& [axis, name] : {std::pair{&o.x, "--x"}, std::pair{&o.y, "--y"}})
+    if (!velocity && axis->name == RegionAxisName::period && axis->hi == longest.period) flag = name, axis_sets_it = true;
+  // Neither an axis nor a flag: the gains file's.
+  const bool from_file =
+      !axis_sets_it && (velocity ? f.gains.min_dwell : f.gains.period).empty() && !f.gains.gains_file.empty();
+  const std::string where = from_file ? f.gains.gains_file : flag;
+  throw InputError(where, 0, from_file ? (velocity ? "min_dwell" : "period") : flag,
+                   "every point is simulated for 8 updates and the settle window, " +
+                       formatNumber(defaultRegionHorizon(longest), 3) + " s at this " + (velocity ? "dwell" : "period") +
+                       ", beyond region's " + std::to_string(static_cast<int>(kMaxRegionHorizon)) + " s: at most " + formatNumber(fits, 4) +
+                       " s (simulate takes longer ones)");
+}
+
 // Where the base point sits on an axis (scales: 1), or nullopt when it has no value there.
 std::optional<double> baseValue(const RegionBase& base, const RegionAxis& a) {
   switch (a.name) {
@@ -165,7 +199,10 @@ int run(const RegionFlags& f) {
   UpdateTrigger longest = base.set.trigger;
   for (const RegionAxis* a : {&options.x, &options.y})
     if (a->name == RegionAxisName::period) longest.period = std::max(longest.period, a->hi);
-  if (f.duration.empty()) base.simulation.duration = defaultRegionHorizon(longest);
+  if (f.duration.empty()) {
+    checkDefaultHorizon(longest, f, options);
+    base.simulation.duration = defaultRegionHorizon(longest);
+  }
   std::vector<std::string> warnings;
   if (const auto w = horizonWarning(base.simulation.duration, longest); w && !f.no_simulation) {
     warnings.push_back(*w);
@@ -179,6 +216,11 @@ int run(const RegionFlags& f) {
   if (auto bx = baseValue(base, options.x), by = baseValue(base, options.y); bx && by)
     if (*bx >= options.x.lo && *bx <= options.x.hi && *by >= options.y.lo && *by <= options.y.hi)
       points.push_back({"base point", *bx, *by});
+  // Each chosen point is two runs kept whole for the report's figures (six of them).
+  if (f.points.size() > kMaxChosenPoints)
+    throw InputError("--point", 0, "--point",
+                     std::to_string(f.points.size()) + " points given; at most " + std::to_string(kMaxChosenPoints) +
+                         " (each adds two simulations kept for six figures)");
   for (const std::string& text : f.points) {
     if (text.find(',') == std::string::npos) throw InputError("--point", 0, "--point", "needs X,Y, not '" + text + "'");
     const Eigen::VectorXd p = parseVectorFlag(text, 2, "--point");
@@ -301,6 +343,12 @@ int run(const RegionFlags& f) {
     return reportInterrupted(f.output, "region: interrupted (Ctrl-C); " + std::to_string(simulated_done) +
                                            " new simulations and every finished point are kept in " + journal->path() +
                                            "\nregion: continue with the same command and --resume " + out);
+  }
+  if (result.point_budget_reached) {
+    warnings.push_back("the refinement stopped at the budget of " + std::to_string(kMaxRegionPoints) +
+                       " points a stage: the boundaries are resolved more coarsely than the " +
+                       std::to_string(options.resolution) + "×" + std::to_string(options.resolution) + " grid asks");
+    std::cerr << "region: warning: " << warnings.back() << "\n";
   }
   nlohmann::json json = result.toJson();
   json["alpha"] = {{"value", alpha}, {"source", alpha_source}};

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -22,6 +23,11 @@
 #include "tuner/task_executor.hpp"
 
 namespace ejtune {
+
+/// The most points one stage of a region run evaluates (issue 25: --resolution 1000 --coarse 1000
+/// asked for 10^6 in the first round, and the regions built from them ran out of memory): the
+/// coarse round must fit (C ≤ 200), and refinement stops before a round that would pass it.
+inline constexpr std::size_t kMaxRegionPoints = 40000;
 
 /// One evaluated lattice point with the verdicts it has.
 struct RegionSample {
@@ -93,6 +99,7 @@ struct RegionResult {
   int full_grid = 0;            ///< R × R
   int rounds_cheap = 0, rounds_simulated = 0;
   int unresolved_edges = 0;     ///< boundary edges longer than a lattice step left (should be 0)
+  bool point_budget_reached = false;  ///< a refinement round was left out at kMaxRegionPoints
   double simulation_seconds = 0.0;  ///< summed over the runs (CPU-side cost)
   double seconds = 0.0;         ///< wall time
   bool interrupted = false;

@@ -69,6 +69,7 @@ nlohmann::json RegionResult::toJson() const {
   j["cheap_points"] = cheap_points;
   j["rounds"] = {{"conditions", rounds_cheap}, {"simulations", rounds_simulated}};
   j["unresolved_edges"] = unresolved_edges;
+  j["point_budget_reached"] = point_budget_reached;
   j["samples"] = samples.size();
   j["seconds"] = seconds;
   j["interrupted"] = interrupted;
@@ -106,6 +107,9 @@ std::string RegionResult::fullReport() const {
     << simulations << " simulations (" << simulations_run << " run, " << simulations_reused << " resumed; "
     << rounds_simulated << " rounds), full grid " << full_grid << "; unresolved boundary edges " << unresolved_edges
     << "\n";
+  if (point_budget_reached)
+    s << "  refinement stopped at the budget of " << kMaxRegionPoints
+      << " points a stage: the boundaries are resolved more coarsely than the resolution asks\n";
   s << "  wall time " << formatNumber(seconds, 3) << " s, simulation time " << formatNumber(simulation_seconds, 3) << " s\n";
   return s.str();
 }

@@ -218,6 +218,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
   sampler.threads = options.threads;
   sampler.cancel = options.cancel;
   sampler.split_boundary_triangles = options.split_boundary_triangles;
+  sampler.max_points = kMaxRegionPoints;
 
   if (want_theory || want_static) {
     std::map<LatticeIndex, Margins> known;
@@ -228,6 +229,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
         known, [&](const SamplerProgress& pr) { if (options.progress) options.progress("conditions", pr); });
     for (const auto& [p, m] : a.samples) asked.insert(p);
     result.rounds_cheap = a.rounds;
+    result.point_budget_reached = a.budget_reached;
     result.unresolved_edges += unresolvedEdges(a.samples);
     result.interrupted = a.interrupted;
   }
@@ -250,6 +252,7 @@ RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
         known, [&](const SamplerProgress& pr) { if (options.progress) options.progress("simulations", pr); });
     for (const auto& [p, m] : b.samples) asked.insert(p);
     result.rounds_simulated = b.rounds;
+    result.point_budget_reached = result.point_budget_reached || b.budget_reached;
     result.simulations_run = b.evaluated;
     result.simulations_reused = b.reused;
     result.interrupted = b.interrupted;

@@ -162,6 +162,10 @@ SamplerResult sampleAdaptively(const SamplerOptions& options, const RoundEvaluat
       break;
     }
     round = refinementPoints(result.samples, options.split_boundary_triangles);
+    if (options.max_points > 0 && result.samples.size() + round.size() > options.max_points) {
+      result.budget_reached = true;
+      break;
+    }
     if (!round.empty()) ++result.rounds, ++state.round;
   }
   return result;

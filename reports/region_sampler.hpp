@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <compare>
+#include <cstddef>
 #include <functional>
 #include <map>
 #include <optional>
@@ -32,6 +33,9 @@ struct SamplerOptions {
   /// the refinement then also creeps along the boundary into features thinner than the coarse
   /// lattice that touch it (a narrow tongue of the region), for some more points.
   bool split_boundary_triangles = true;
+  /// At most this many points in all (0: no bound): a refinement round that would pass it is not
+  /// run, and the result says so. The coarse round must fit (C² ≤ max_points).
+  std::size_t max_points = 0;
   const std::atomic<bool>* cancel = nullptr;  ///< stop between points (Ctrl-C)
 };
 
@@ -48,6 +52,7 @@ struct SamplerResult {
   int reused = 0;      ///< known points the sampler asked for (resume)
   int rounds = 0;      ///< refinement rounds after the coarse one
   bool interrupted = false;
+  bool budget_reached = false;  ///< a round was left out: it would have passed max_points
 };
 
 /// Evaluates a point: thread-safe; returns nullopt when it was cancelled (nothing to keep).

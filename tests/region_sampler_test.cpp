@@ -56,6 +56,23 @@ TEST(RegionSampler, ResolvesBoundariesToTheGridForAFractionOfIt) {
   EXPECT_NEAR(area(r.samples, 1), trapezoid, 1e-6 * trapezoid);
 }
 
+// Issue 25: the points of a stage are bounded; the refinement stops before a round that would
+// pass the budget, and says so.
+TEST(RegionSampler, StopsRefiningAtThePointBudget) {
+  SamplerOptions options;
+  options.resolution = R;
+  options.threads = 2;
+  const SamplerResult free = sampleAdaptively(options, [](LatticeIndex p) { return std::optional<Margins>(verdicts(p)); });
+  EXPECT_FALSE(free.budget_reached);
+  options.max_points = free.samples.size() / 2;
+  const SamplerResult bounded =
+      sampleAdaptively(options, [](LatticeIndex p) { return std::optional<Margins>(verdicts(p)); });
+  EXPECT_TRUE(bounded.budget_reached);
+  EXPECT_LE(bounded.samples.size(), options.max_points);
+  EXPECT_GE(bounded.samples.size(), 81u);  // the coarse 9 × 9 round at least
+  EXPECT_FALSE(bounded.interrupted);
+}
+
 TEST(RegionSampler, ResumesWithoutRedoingFinishedPoints) {
   SamplerOptions options;
   options.resolution = R;

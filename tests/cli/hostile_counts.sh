@@ -39,4 +39,20 @@ run "check --iterations 10000 --tol 1e-300" 20 check "$SEED" "${GAINS[@]}" --qd=
 expect_json "a sequence at its rounding floor stops there" '"at its fixed point to rounding" in j["static"]["stop_reason"]' True
 expect_json "... after a few dozen iterations, not 10000" 'len(j["static"]["iterations"]) < 100' True
 
+# --- region: a period of 1e9 s made every point's horizon 1e10 s; 1000 × 1000 coarse points
+# made 10^6 of them (and regions built from them ran out of memory).
+EXPECT_SECONDS=10 expect_bad "region --period 1e9" "--period" "at most 1000 s" -- \
+  region "$SEED" "${PLANE[@]}" "${GAINS[@]}" "${SCEN[@]}" --period 1e9
+EXPECT_SECONDS=10 expect_bad "region with a period axis to 1e9" "--x" "at most 1000 s" -- \
+  region "$SEED" --x period:1:1e9 --y kd_scale:0.5:1.5 "${GAINS[@]}" "${SCEN[@]}"
+EXPECT_SECONDS=10 expect_bad "region --resolution 1000 --coarse 1000" "--coarse" "at most 200" -- \
+  region "$SEED" "${PLANE[@]}" "${GAINS[@]}" "${SCEN[@]}" --resolution 1000 --coarse 1000
+points=()
+for k in $(seq 1 21); do points+=(--point "1,1"); done
+EXPECT_SECONDS=10 expect_bad "region with 21 --point" "--point" "at most 20" -- \
+  region "$SEED" "${PLANE[@]}" "${GAINS[@]}" "${SCEN[@]}" "${points[@]}"
+run "region --resolution 1000 (coarse 9) still refines" 120 region "$SEED" "${PLANE[@]}" "${GAINS[@]}" "${SCEN[@]}" \
+  --alpha 339.44 --resolution 1000 --coarse 9 --no-simulation --quiet --json
+expect_json "region at resolution 1000: within the point budget" 'j["cheap_points"] <= 40000' True
+
 finish
