@@ -1,5 +1,6 @@
 // ejtune verify: a gain set in the full simulator on a scenario set (SPEC §5, §8). Prints the
 // verification object, one entry per scenario.
+#include <cstddef>
 #include <fstream>
 #include <iostream>
 
@@ -34,6 +35,9 @@ struct VerifyFlags {
 
 // Plants of an uncertain arm are at most this many: each is a whole verification.
 constexpr int kMaxPlants = 1000;
+// Runs of --plants N over the scenario set, each kept with its outcome and listed in the JSON (issue
+// 25: 1000 plants × 1000 pairs would keep 10^6 of them, some 10 GB with the JSON).
+constexpr std::size_t kMaxPlantRuns = 100000;
 
 int run(const VerifyFlags& f) {
   Arm arm = loadArm(f.arm);
@@ -54,6 +58,12 @@ int run(const VerifyFlags& f) {
   const WorkspaceBox box = resolveWorkspace(f.scenario, arm);
   const std::vector<Scenario> scenarios = resolveScenarioFlags(scenario_flags, arm, box);
   const bool sample = scenario_flags.random.has_value();
+  if (static_cast<std::size_t>(f.plants) * scenarios.size() > kMaxPlantRuns)
+    throw InputError("--plants", 0, "--plants",
+                     std::to_string(f.plants) + " plants × " + std::to_string(scenarios.size()) + " scenarios = " +
+                         std::to_string(static_cast<std::size_t>(f.plants) * scenarios.size()) + " runs; at most " +
+                         std::to_string(kMaxPlantRuns) + " (at most " + std::to_string(kMaxPlantRuns / scenarios.size()) +
+                         " plants for " + std::to_string(scenarios.size()) + " scenarios)");
 
   VerificationOptions options;
   options.progress = f.progress.show(false);

@@ -55,4 +55,8 @@ run "region --resolution 1000 (coarse 9) still refines" 120 region "$SEED" "${PL
   --alpha 339.44 --resolution 1000 --coarse 9 --no-simulation --quiet --json
 expect_json "region at resolution 1000: within the point budget" 'j["cheap_points"] <= 40000' True
 
+# --- verify: every run of plants × scenarios is kept and listed (10^6 of them: some 10 GB).
+EXPECT_SECONDS=10 expect_bad "verify --plants 1000 --random 1000" "--plants" "at most 100 plants for 1000 scenarios" -- \
+  verify "$SEED" "${GAINS[@]}" --random 1000 --plants 1000 --payload 0:2
+
 finish
