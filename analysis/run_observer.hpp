@@ -79,11 +79,8 @@ class RunObserver {
       settled_since_ = NAN;
     else if (std::isnan(settled_since_))
       settled_since_ = t;
-    if (options_.record_series) {
-      result_.series.time.push_back(t);
-      result_.series.state.push_back(Eigen::Map<const Eigen::VectorXd>(x.data(), 4 * n_));
-      result_.series.torque.push_back(Eigen::Map<const Eigen::VectorXd>(applied, n_));
-    }
+    if (options_.tail_window > 0.0) trackTail(t, err_inf);
+    if (options_.record_series) record(t, x, applied);
     return true;
   }
 
@@ -97,6 +94,34 @@ class RunObserver {
   double settledSince() const { return settled_since_; }
 
  private:
+  // The largest error over the last tail_window seconds, a monotone queue: an older sample no
+  // larger than a newer one can never be the largest again.
+  void trackTail(double t, double err_inf) {
+    auto& tail = result_.tail;
+    while (!tail.empty() && tail.back().second <= err_inf) tail.pop_back();
+    tail.emplace_back(t, err_inf);
+    while (tail.front().first < t - options_.tail_window) tail.pop_front();
+  }
+
+  // Sample k of the run is kept when k is a multiple of the stride; past max_series_points the
+  // kept ones are halved (every other) and the stride doubled.
+  void record(double t, const State& x, const double* applied) {
+    TimeSeries& s = result_.series;
+    if (sample_++ % s.stride != 0) return;
+    s.time.push_back(t);
+    s.state.push_back(Eigen::Map<const Eigen::VectorXd>(x.data(), 4 * n_));
+    s.torque.push_back(Eigen::Map<const Eigen::VectorXd>(applied, n_));
+    if (s.time.size() <= std::max<std::size_t>(options_.max_series_points, 2)) return;
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < s.time.size(); k += 2, ++kept) {
+      s.time[kept] = s.time[k];
+      s.state[kept] = std::move(s.state[k]);
+      s.torque[kept] = std::move(s.torque[k]);
+    }
+    s.time.resize(kept), s.state.resize(kept), s.torque.resize(kept);
+    s.stride *= 2;
+  }
+
   // A relative margin of 1e-9 keeps a peak that sits on its limit (a saturated motor) inside it.
   static bool exceeded(const Eigen::VectorXd& limit, double value, int i) {
     return limit.size() && value > limit[i] * (1.0 + 1e-9);
@@ -109,6 +134,7 @@ class RunObserver {
   const SimulationOptions& options_;
   SimulationResult& result_;
   double settled_since_ = NAN;
+  long sample_ = 0;  ///< samples offered to the series so far
 };
 
 enum class StepAttempt { accepted, rejected, underflow };

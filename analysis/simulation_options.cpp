@@ -31,6 +31,9 @@ std::optional<OptionProblem> SimulationOptions::problem() const {
   if (!(max_steps >= 1) || max_steps > 1'000'000'000'000L)
     return OptionProblem{"max_steps", "max-steps", "must be in [1, 1e12]"};
   if (!(max_step > 0)) return OptionProblem{"max_step", "max-step", "must be positive"};
+  if (max_series_points < 2) return OptionProblem{"max_series_points", "max-series-points", "must be at least 2"};
+  if (!(tail_window >= 0) || !std::isfinite(tail_window))
+    return OptionProblem{"tail_window", "tail-window", "must be non-negative and finite"};
   if (auto problem = samplingProblem(sampling)) {
     problem->member = "sampling." + problem->member;
     return problem;

@@ -16,6 +16,12 @@ nlohmann::json toJsonArray(const Eigen::VectorXd& v) {
   return a;
 }
 
+double SimulationResult::tailError(double from) const {
+  for (const auto& [t, error] : tail)  // the first sample from `from` on is the largest of them
+    if (t >= from) return error;
+  return 0.0;
+}
+
 nlohmann::json SimulationResult::toJson() const {
   nlohmann::json j;
   j["controller"] = controller;

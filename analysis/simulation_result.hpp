@@ -2,8 +2,10 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <deque>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -25,6 +27,7 @@ struct UpdateRecord {
 /// Samples at the integrator's accepted steps (and twice at an update: before and after).
 struct TimeSeries {
   int dof = 0;
+  long stride = 1;  ///< every stride-th sample kept (1: all; SimulationOptions::max_series_points)
   std::vector<double> time;
   std::vector<Eigen::VectorXd> state;   ///< [q, θ, q̇, θ̇]
   std::vector<Eigen::VectorXd> torque;  ///< applied u
@@ -60,6 +63,12 @@ struct SimulationResult {
   bool withinLimits() const { return limit_exceeded.empty(); }
   long steps = 0, rejected_steps = 0;
   TimeSeries series;                        ///< filled when asked for
+  /// With SimulationOptions::tail_window: the samples (t, ‖q − q_d‖∞) that can be the largest error
+  /// over a window reaching to the end of the run, later ones smaller (a monotone queue).
+  std::deque<std::pair<double, double>> tail;
+  /// The largest ‖q − q_d‖∞ at the accepted steps from `from` on, `from` no earlier than the
+  /// tail window before the run's end (0 when there is none): what the series would say.
+  double tailError(double from) const;
 
   /// SPEC §8: updates, final, converged, convergence_time, diverged, peak_torque (+ extras).
   nlohmann::json toJson() const;

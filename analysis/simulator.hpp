@@ -40,6 +40,13 @@ struct SimulationOptions {
   /// the move that broke the limit is measured, then ends with stop_reason "limit exceeded".
   bool stop_on_limit = false;
   bool record_series = false;   ///< keep the time series (for CSV and figures)
+  /// The series keeps at most this many samples (issue 25: a horizon of 1e5 s kept gigabytes): past
+  /// it every other sample is dropped and from then on every 2nd (4th, ...) accepted step kept,
+  /// evenly over the run; TimeSeries::stride says which.
+  std::size_t max_series_points = 200'000;
+  /// > 0: the run keeps what the largest ‖q − q_d‖∞ over its last tail_window seconds needs
+  /// (SimulationResult::tailError), without the series.
+  double tail_window = 0.0;
   double runaway_speed = 1e4;   ///< |q̇|, |θ̇| beyond this [rad/s] is a runaway: diverged
   long max_steps = 20'000'000;  ///< integration budget; exhausting it ends the run (stop_reason), not diverged
   /// Wall-clock budget [s]: a stiff or endless run (K = 1e12, K_D = 1e9, a horizon of 1e9 s) ends

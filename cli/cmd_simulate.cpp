@@ -118,6 +118,10 @@ int run(const SimulateFlags& f) {
     restoreInterrupt();
     for (const auto& fig : figures)
       if (!fig.rendered) std::cerr << "simulate: " << fig.name << ": " << fig.error << "\n";
+    if (result.series.stride > 1)
+      std::cerr << "simulate: note: timeseries.csv and the figures keep every " << result.series.stride
+                << "th of the run's " << result.steps << " steps (at most " << options.max_series_points
+                << " rows, evenly over the run)\n";
     std::cerr << "simulate: wrote " << out << "/timeseries.csv, summary.json, figures and report.html\n";
   }
   emit(f.output, json, result.fullReport());

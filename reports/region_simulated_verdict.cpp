@@ -20,8 +20,8 @@ double simulatedMargin(const SimulationResult& run, const Eigen::VectorXd& q_des
                        double settle_window, double* tail_error) {
   const TimeSeries& s = run.series;
   const int n = s.dof;
-  double tail = 0.0;
   const double from = run.final_time - settle_window;
+  double tail = run.tailError(from);  // a run with a tail_window of settle_window keeps it
   for (size_t k = 0; k < s.time.size(); ++k)
     if (s.time[k] >= from) tail = std::max(tail, (s.state[k].head(n) - q_desired).cwiseAbs().maxCoeff());
   if (tail_error) *tail_error = tail;
@@ -47,7 +47,7 @@ std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const R
     SimulationOptions options = base.simulation;
     options.trigger = setting.set.trigger;
     options.sampling = setting.sampling;
-    options.record_series = true;  // for the tail error
+    options.tail_window = settleWindow(options.trigger, true);  // the tail error, without the series
     options.cancel = cancel;
     const SimulationResult run = simulate(plant, controller, plant.restingState(base.q_initial), base.q_desired, options);
     if (cancel && cancel->load() && !run.diverged && run.final_time < options.duration) return std::nullopt;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # User numbers never make an internal error (issue 25): a count, a resolution or a horizon that
 # would need more memory than a machine has is refused with exit 2 naming the flag and the
-# largest value that fits, or the run keeps only what its result needs. Each case answers within
+# largest value that fits, or the run keeps only what its result needs (the simulator's series and
+# tail: tests/simulator_memory_test.cpp). Each case answers within
 # `timeout`; outside a sanitizer build they also run under a 3-GB address-space limit, where an
 # unbounded allocation would end as "out of memory" (exit 1).
 # Usage: hostile_counts.sh EJTUNE SOURCE_DIR
