@@ -143,6 +143,7 @@ inline bool budgetSpent(const SimulationOptions& options, double t, std::chrono:
     // Not a blow-up: the run is cut short and reported as such (neither converged nor diverged).
     result.stop_reason = "step budget reached at t = " + formatTime(t) + " s (" + std::to_string(options.max_steps) +
                          " steps; a stiff or very long run)";
+    result.budget_cut = true;
     return true;
   }
   // The clock is read every 256 attempted steps: ~1 ms on the slowest plants.
@@ -150,13 +151,16 @@ inline bool budgetSpent(const SimulationOptions& options, double t, std::chrono:
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() > options.max_seconds) {
     result.stop_reason = "time budget of " + formatTime(options.max_seconds) + " s reached at t = " + formatTime(t) +
                          " s (" + std::to_string(result.steps) + " steps)";
+    result.budget_cut = true;
     return true;
   }
   return false;
 }
 
 /// The end of a run: its final state, and converged when the band held for a whole settle window
-/// up to the horizon (or up to an early stop that asked for exactly that).
+/// up to the horizon, up to an early stop that asked for exactly that, or up to where a step or
+/// time budget cut the run: what was simulated met the rule, and a budget is no evidence against
+/// it (stop_reason still says where the run was cut).
 inline void finishRun(const RunObserver& observer, const State& x, double t, const Eigen::VectorXd& q_desired,
                       double settle_window, bool settled_early, const SimulationOptions& options,
                       SimulationResult& result) {
@@ -170,7 +174,7 @@ inline void finishRun(const RunObserver& observer, const State& x, double t, con
                           (result.peak_demanded_torque.array() > options.torque_limit.array() * (1.0 + 1e-12)).any();
   const double since = observer.settledSince();
   if (!result.diverged && !std::isnan(since) && t - since >= settle_window - time_eps &&
-      (settled_early || t >= options.duration - time_eps)) {
+      (settled_early || result.budget_cut || t >= options.duration - time_eps)) {
     result.converged = true;
     result.convergence_time = since;
   }

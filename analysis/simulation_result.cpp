@@ -94,6 +94,9 @@ std::string SimulationResult::briefReport() const {
   if (diverged)
     s << "diverged at t = " << (divergence_time ? *divergence_time : final_time) << " s ("
       << divergence_reason << ")";
+  else if (converged && !stop_reason.empty())
+    s << "converged at t = " << *convergence_time << " s (the band held to t = " << final_time
+      << " s, where the run was cut: " << stop_reason << ")";
   else if (!stop_reason.empty())
     s << "stopped at t = " << final_time << " s (" << stop_reason << ")";
   else if (converged)

@@ -45,6 +45,9 @@ struct SimulationResult {
   std::optional<double> divergence_time;
   std::string divergence_reason;
   std::string stop_reason;                  ///< set when the run ended before the horizon without diverging
+  /// The step or the time budget ended the run (stop_reason says which, and where). A run the band
+  /// held for a whole settle window before the cut is still converged, with its t_c.
+  bool budget_cut = false;
   bool cut_off = false;                     ///< ended early, out of the band past SimulationOptions::converge_by
   Eigen::VectorXd peak_torque;              ///< max |u_j| applied over the run
   Eigen::VectorXd peak_demanded_torque;     ///< max |u_j| before any torque limit
