@@ -16,6 +16,30 @@ nlohmann::json toJsonArray(const Eigen::VectorXd& v) {
   return a;
 }
 
+namespace {
+
+nlohmann::json fastForwardJson(const FastForward& f) {
+  return {{"from", f.from},           {"period", f.period},         {"updates", f.updates},
+          {"last_update", f.last_update}, {"deviation", f.deviation}, {"resolution", f.resolution}};
+}
+
+// What the text says of a fast-forwarded rest: the updates it stands for, and why it is constant.
+std::string fastForwardText(const FastForward& f, size_t simulated, double end, double error) {
+  std::ostringstream s;
+  s.precision(10);
+  if (f.updates == 1)
+    s << "  update " << simulated + 1 << " at t = " << f.last_update << " s (fast-forwarded): error " << error << " rad\n";
+  else if (f.updates > 1)
+    s << "  updates " << simulated + 1 << " to " << simulated + f.updates << " at t = " << f.from + f.period << ", "
+      << f.from + 2 * f.period << ", .., " << f.last_update << " s (fast-forwarded): error " << error << " rad each\n";
+  s << "  fast-forward: from t = " << f.from << " s the run sat at its fixed point (within " << f.deviation
+    << " rad of it, resolution " << f.resolution << " rad; the update there changed θ_d and u by nothing beyond it),"
+    << " so the remaining " << end - f.from << " s were not integrated\n";
+  return s.str();
+}
+
+}  // namespace
+
 nlohmann::json SimulationResult::toJson() const {
   nlohmann::json j;
   j["controller"] = controller;
@@ -40,6 +64,7 @@ nlohmann::json SimulationResult::toJson() const {
     j["divergence_time"] = divergence_time ? nlohmann::json(*divergence_time) : nlohmann::json();
     j["divergence_reason"] = divergence_reason;
   }
+  if (fast_forward) j["fast_forward"] = fastForwardJson(*fast_forward);
   if (!stop_reason.empty()) j["stopped"] = stop_reason;
   if (cut_off) j["cut_off"] = true;
   j["peak_torque"] = toJsonArray(peak_torque);
@@ -105,7 +130,9 @@ std::string SimulationResult::briefReport() const {
     s << "still outside the band at t = " << final_time << " s, past the cut-off";
   else
     s << "did not converge within " << final_time << " s";
-  s << ", " << updates.size() << " updates, final error " << final_error << " rad, peak torque [";
+  s << ", " << updateCount() << " updates";
+  if (fast_forward) s << " (fast-forwarded from t = " << fast_forward->from << " s, at its fixed point)";
+  s << ", final error " << final_error << " rad, peak torque [";
   for (int i = 0; i < peak_torque.size(); ++i) s << (i ? ", " : "") << peak_torque[i];
   s << "] Nm";
   if (!withinLimits()) s << "; " << limit_exceeded << " exceeded";
@@ -118,6 +145,8 @@ std::string SimulationResult::fullReport() const {
   for (size_t i = 0; i < updates.size(); ++i)
     s << "  update " << i + 1 << " at t = " << updates[i].time << " s: error " << updates[i].error
       << " rad\n";
+  if (fast_forward)
+    s << fastForwardText(*fast_forward, updates.size(), final_time, updates.empty() ? 0.0 : updates.back().error);
   s << peaksReport();
   s << "  integrator: " << steps << " steps, " << rejected_steps << " rejected\n";
   return s.str();

@@ -22,7 +22,21 @@ struct UpdateRecord {
   double error = 0.0;         ///< ‖q_d − q‖₂ just before the update
 };
 
-/// Samples at the integrator's accepted steps (and twice at an update: before and after).
+/// The rest of a horizon that was not integrated (analysis/fixed_point.hpp): from `from` the run
+/// sat at its fixed point, so each later iteration repeats the last simulated one. The updates
+/// that would have come are at from + k·period (k = 1..updates), each with the record of the
+/// update at `from` (the last of SimulationResult::updates) but its time.
+struct FastForward {
+  double from = 0.0;         ///< the update where the run was found at its fixed point [s]
+  double period = 0.0;       ///< the iteration length of the rest [s]
+  long updates = 0;          ///< updates in the fast-forwarded part
+  double last_update = 0.0;  ///< the time of the last of them (`from` when none) [s]
+  double deviation = 0.0;    ///< max_j of |q_j − q_d,j| and |θ_j − θ*_j| at `from` [rad]
+  double resolution = 0.0;   ///< the largest position resolution the test allowed at `from` [rad]
+};
+
+/// Samples at the integrator's accepted steps (and twice at an update: before and after). A
+/// fast-forwarded run adds one sample at the end of the horizon: the constant state of the rest.
 struct TimeSeries {
   int dof = 0;
   std::vector<double> time;
@@ -35,7 +49,10 @@ struct TimeSeries {
 struct SimulationResult {
   std::string controller;
   Sampling sampling;                        ///< the digital controller it ran as (rate 0: continuous time)
-  std::vector<UpdateRecord> updates;
+  std::vector<UpdateRecord> updates;        ///< the simulated updates (the rest: fast_forward)
+  std::optional<FastForward> fast_forward;  ///< set when the end of the horizon was not integrated
+  /// Every update of the horizon: the simulated ones and the fast-forwarded ones.
+  long updateCount() const { return static_cast<long>(updates.size()) + (fast_forward ? fast_forward->updates : 0); }
   double final_time = 0.0;
   Eigen::VectorXd final_q, final_theta;
   double final_error = 0.0;                 ///< ‖q_d − q‖₂ at the end

@@ -94,8 +94,8 @@ RegionSample RegionSample::fromJson(const nlohmann::json& j) {
     v.converged = t.at("converged").get<bool>();
     v.diverged = t.at("diverged").get<bool>();
     v.convergence_time = optionalNumber(t, "convergence_time");
-    v.iterations = t.at("iterations").get<int>();
-    v.updates = t.at("updates").get<int>();
+    v.iterations = t.at("iterations").get<long>();
+    v.updates = t.at("updates").get<long>();
     v.final_error = t.at("final_error").get<double>();
     v.tail_error = t.at("tail_error").get<double>();
     v.margin = t.at("margin").get<double>();

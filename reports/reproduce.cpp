@@ -73,8 +73,14 @@ ScenarioMeasures measureRun(const SimulationResult& run, const SimulationResult&
   ScenarioMeasures m;
   m.record(run);
   for (const auto& u : run.updates) m.update_errors.push_back(u.error);
-  if (m.update_errors.size() >= 2 && m.update_errors.front() > 0 && m.update_errors.back() > 0)
-    m.observed_ratio = std::pow(m.update_errors.back() / m.update_errors.front(), 1.0 / (m.update_errors.size() - 1));
+  // A fast-forwarded update repeats the last simulated one (SimulationResult::fast_forward); the
+  // seed's horizons keep the list short, and past kListedUpdates it is cut (the ratio counts them all).
+  constexpr long kListedUpdates = 1000;
+  const long listed = std::min(run.updateCount(), std::max<long>(kListedUpdates, run.updates.size()));
+  if (!run.updates.empty()) m.update_errors.resize(listed, run.updates.back().error);
+  const long count = run.updateCount();
+  if (count >= 2 && m.update_errors.front() > 0 && m.update_errors.back() > 0)
+    m.observed_ratio = std::pow(m.update_errors.back() / m.update_errors.front(), 1.0 / (count - 1));
   m.pd_final_error = pd.final_error;
   // The last period of the horizon: what the settled (or not) motion looks like.
   const TimeSeries& s = run.series;

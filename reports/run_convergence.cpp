@@ -8,12 +8,12 @@ void RunConvergence::record(const SimulationResult& run) {
   converged = run.converged;
   diverged = run.diverged;
   convergence_time = run.convergence_time;
-  updates = static_cast<int>(run.updates.size());
+  updates = run.updateCount();
   iterations = updates;
+  // t_c is never later than a fast-forward's start (the band held there): the simulated updates have it.
   if (run.convergence_time)
-    iterations = static_cast<int>(std::count_if(run.updates.begin(), run.updates.end(), [&](const UpdateRecord& u) {
-      return u.time <= *run.convergence_time;
-    }));
+    iterations = std::count_if(run.updates.begin(), run.updates.end(),
+                               [&](const UpdateRecord& u) { return u.time <= *run.convergence_time; });
   final_error = run.final_error;
 }
 

@@ -12,8 +12,8 @@ namespace ejtune {
 struct RunConvergence {
   bool converged = false, diverged = false;
   std::optional<double> convergence_time;  ///< t_c [s]
-  int iterations = 0;       ///< updates up to t_c (the iterations it took); all of them when not converged
-  int updates = 0;          ///< updates in the whole horizon
+  long iterations = 0;      ///< updates up to t_c (the iterations it took); all of them when not converged
+  long updates = 0;         ///< updates in the whole horizon, fast-forwarded ones included
   double final_error = 0.0; ///< ‖q_d − q‖₂ at the end
 
   /// Takes these from the run.

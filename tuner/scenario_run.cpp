@@ -48,7 +48,7 @@ ScenarioOutcome runScenario(const ElasticJointPlant& plant, const GainSet& set,
     outcome.divergence_time = r.divergence_time;
     outcome.divergence_reason = r.divergence_reason;
     outcome.stop_reason = r.stop_reason;
-    outcome.updates = static_cast<int>(r.updates.size());
+    outcome.updates = r.updateCount();
     outcome.iterations = 0;
     if (r.convergence_time) {
       outcome.iterations = 1;

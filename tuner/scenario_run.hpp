@@ -51,7 +51,7 @@ struct ScenarioOutcome {
   std::string stop_reason;                 ///< the run ended early without diverging (step budget, interrupt)
   bool cut_off = false;                    ///< outside the band past RunSettings::converge_by (horizon: where it ended)
   int iterations = 0;       ///< iterations up to t_c, the one it converged in included
-  int updates = 0;          ///< updates over the whole horizon
+  long updates = 0;         ///< updates over the whole horizon, fast-forwarded ones included
   Eigen::VectorXd peak_torque;            ///< max |u_j| applied
   Eigen::VectorXd peak_demanded_torque;   ///< max |u_j| commanded (before saturation)
   Eigen::VectorXd peak_deflection;        ///< max |θ_j − q_j|

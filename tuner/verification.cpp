@@ -175,7 +175,7 @@ TaskCodec<ScenarioOutcome> scenarioOutcomeCodec() {
     o.stop_reason = j.at("stop_reason").get<std::string>();
     o.cut_off = j.at("cut_off").get<bool>();
     o.iterations = j.at("iterations").get<int>();
-    o.updates = j.at("updates").get<int>();
+    o.updates = j.at("updates").get<long>();
     o.peak_torque = vectorFromWire(j.at("peak_torque"));
     o.peak_demanded_torque = vectorFromWire(j.at("peak_demanded_torque"));
     o.peak_deflection = vectorFromWire(j.at("peak_deflection"));
