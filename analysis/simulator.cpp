@@ -3,16 +3,15 @@
 #include "analysis/run_observer.hpp"
 #include "analysis/sampled_simulator.hpp"
 
-#include <boost/numeric/odeint.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace ejtune {
-
-namespace odeint = boost::numeric::odeint;
 
 double settleWindow(const UpdateTrigger& trigger, bool learns) {
   if (!learns) return 2.0;
@@ -20,6 +19,173 @@ double settleWindow(const UpdateTrigger& trigger, bool learns) {
   return std::max(2.0, 2.0 * period);
 }
 
+namespace {
+
+constexpr double kNever = std::numeric_limits<double>::infinity();
+
+// The end of an iteration (SPEC §2): the record of the state just before it, then the update.
+UpdateRecord endIteration(Controller& controller, double t, const State& x, const Eigen::VectorXd& q_desired) {
+  const int n = static_cast<int>(q_desired.size());
+  UpdateRecord record;
+  record.time = t;
+  record.q = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
+  record.theta = Eigen::Map<const Eigen::VectorXd>(x.data() + n, n);
+  record.error = (q_desired - record.q).norm();
+  controller.update(t, x.data());
+  record.u = controller.feedForward();
+  record.theta_d = controller.motorReference();
+  return record;
+}
+
+double motorSpeed(const State& x, int n) {
+  double sum = 0.0;
+  for (int i = 3 * n; i < 4 * n; ++i) sum += x[i] * x[i];
+  return std::sqrt(sum);
+}
+
+// One continuous-time run: the plant, the controller's integrator states and the law integrated
+// together, each accepted step observed, the iterations ended where the trigger fires. Built in
+// place and run once (the ODE system points into it).
+class ContinuousRun {
+ public:
+  ContinuousRun(const ElasticJointPlant& plant, Controller& controller, const Eigen::VectorXd& x0,
+                const Eigen::VectorXd& q_desired, const SimulationOptions& options)
+      : plant_(plant),
+        controller_(controller),
+        q_desired_(q_desired),
+        options_(options),
+        n_(plant.dof()),
+        nz_(controller.integratorStates()),
+        limited_(options.torque_limit.size() == n_),
+        learns_(controller.learns()),
+        time_eps_(1e-12 * std::max(1.0, options.duration)),
+        x_(4 * n_ + nz_, 0.0),
+        demanded_(n_),
+        applied_(n_),
+        stepper_(makeStepper(options.integrator, options.absolute_tolerance, options.relative_tolerance)),
+        observer_(plant, q_desired, options, result_) {
+    result_.controller = controller.name();
+    Eigen::Map<Eigen::VectorXd>(x_.data(), 4 * n_) = x0;
+    system_ = [this](const State& s, State& ds, double t) {
+      control(t, s.data());
+      plant_.derivatives(s.data(), applied_.data(), ds.data());
+      if (nz_) controller_.integratorDerivative(t, s.data(), s.data() + 4 * n_, ds.data() + 4 * n_);
+    };
+  }
+  ContinuousRun(const ContinuousRun&) = delete;
+  ContinuousRun& operator=(const ContinuousRun&) = delete;
+
+  SimulationResult run() {
+    start();
+    while (t_ < options_.duration - time_eps_ && !result_.diverged)
+      if (!advance()) break;
+    finishRun(observer_, x_, t_, q_desired_, settleWindow(options_.trigger, learns_), settled_early_, options_,
+              result_);
+    return std::move(result_);
+  }
+
+ private:
+  // u = sat(controller(t, x)); demanded keeps the unsaturated value for the report.
+  void control(double t, const double* s) {
+    controller_.torque(t, s, nz_ ? s + 4 * n_ : nullptr, demanded_.data());
+    for (int i = 0; i < n_; ++i)
+      applied_[i] = limited_ ? std::clamp(demanded_[i], -options_.torque_limit[i], options_.torque_limit[i])
+                             : demanded_[i];
+  }
+
+  void start() {
+    wall_start_ = std::chrono::steady_clock::now();
+    controller_.start(t_, x_.data());
+    control(t_, x_.data());
+    observer_.observe(t_, x_, demanded_.data(), applied_.data());
+    stepper_->restart(system_, x_, t_);
+    // A speed-limited ramp (SPEC §2) that lasts longer than its nominal S stretches its iteration
+    // by as much, so the update never comes in the middle of the move.
+    stretch_ = controller_.iterationStretch();
+    next_timer_ = (learns_ && options_.trigger.hasTimer()) ? options_.trigger.period + stretch_ : kNever;
+  }
+
+  // One attempted step towards the next event (the horizon or the timer), and what it ends.
+  // Returns false when the run ends here.
+  bool advance() {
+    if (budgetSpent(options_, t_, wall_start_, result_)) return false;
+    last_good_ = x_;
+    const double t_last_good = t_;
+    const double target = std::min(options_.duration, next_timer_);
+    const StepAttempt attempt =
+        attemptStep(*stepper_, system_, x_, t_, dt_, target, options_.max_step, time_eps_, result_);
+    if (attempt != StepAttempt::accepted) {
+      if (attempt == StepAttempt::underflow) observer_.fail(t_, "step size underflow");
+      return true;  // a failure is a divergence: the loop ends on it
+    }
+    control(t_, x_.data());
+    if (!observer_.observe(t_, x_, demanded_.data(), applied_.data())) {
+      // Odeint accepts a step whose error estimate is NaN; report the last finite state.
+      x_ = last_good_;
+      t_ = t_last_good;
+      return false;
+    }
+    if (endsEarly()) return false;
+    const bool out_of_limits = options_.stop_on_limit && !result_.limit_exceeded.empty();
+    if (out_of_limits && !learns_) {
+      result_.stop_reason = "limit exceeded";
+      return false;
+    }
+    if (!learns_ || t_ >= options_.duration - time_eps_) return true;
+    return iterationGoesOn(out_of_limits);
+  }
+
+  // The early ends a search asks for: outside the band past converge_by (cut_off), or converged
+  // for a whole settle window (stop_when_converged).
+  bool endsEarly() {
+    const double since = observer_.settledSince();
+    if (t_ > options_.converge_by && std::isnan(since)) return result_.cut_off = true;
+    const double window = settleWindow(options_.trigger, learns_);
+    if (options_.stop_when_converged && !std::isnan(since) && t_ - since >= window - time_eps_)
+      return settled_early_ = true;
+    return false;
+  }
+
+  // Ends the iteration where the trigger fires: the update and the jump of the control. Returns
+  // false when the run ends here.
+  bool iterationGoesOn(bool out_of_limits) {
+    const UpdateTrigger& trigger = options_.trigger;
+    const bool timer_fired = t_ >= next_timer_ - time_eps_;
+    if (!timer_fired && !trigger.velocityFires(t_ - iteration_start_ - stretch_, motorSpeed(x_, n_))) return true;
+    if (out_of_limits) {  // the iteration that broke a limit has ended: the search has its excess
+      result_.stop_reason = "limit exceeded";
+      return false;
+    }
+    result_.updates.push_back(endIteration(controller_, t_, x_, q_desired_));
+    iteration_start_ = t_;
+    stretch_ = controller_.iterationStretch();
+    next_timer_ = trigger.hasTimer() ? t_ + trigger.period + stretch_ : kNever;
+    control(t_, x_.data());  // the control jumps here: count its peak, show it in the series
+    if (!observer_.observe(t_, x_, demanded_.data(), applied_.data())) return false;
+    stepper_->restart(system_, x_, t_);
+    return true;
+  }
+
+  const ElasticJointPlant& plant_;
+  Controller& controller_;
+  const Eigen::VectorXd& q_desired_;
+  const SimulationOptions& options_;
+  const int n_, nz_;
+  const bool limited_, learns_;
+  const double time_eps_;
+  SimulationResult result_;
+  State x_, last_good_;  // last_good_: the state before the current step
+  std::vector<double> demanded_, applied_;
+  OdeSystem system_;
+  std::unique_ptr<AdaptiveStepper> stepper_;
+  RunObserver observer_;
+  std::chrono::steady_clock::time_point wall_start_;
+  double t_ = 0.0, dt_ = 1e-4;
+  double iteration_start_ = 0.0, stretch_ = 0.0, next_timer_ = kNever;
+  bool settled_early_ = false;  // stop_when_converged ended the run
+};
+
+}  // namespace
 
 SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller,
                           const Eigen::VectorXd& x0, const Eigen::VectorXd& q_desired,
@@ -27,114 +193,8 @@ SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller
   if (options.sampling.sampled())
     if (auto* iterative = dynamic_cast<IterativeController*>(&controller))
       return simulateSampled(plant, *iterative, x0, q_desired, options);
-  const int n = plant.dof();
-  const int nz = controller.integratorStates();
-  const bool limited = options.torque_limit.size() == n;
-  SimulationResult result;
-  result.controller = controller.name();
-
-  State x(4 * n + nz, 0.0);
-  State last_good;  // the state before the current step
-  Eigen::Map<Eigen::VectorXd>(x.data(), 4 * n) = x0;
-  std::vector<double> demanded(n), applied(n);
-
-  // u = sat(controller(t, x)); demanded keeps the unsaturated value for the report.
-  auto control = [&](double t, const double* s) {
-    controller.torque(t, s, nz ? s + 4 * n : nullptr, demanded.data());
-    for (int i = 0; i < n; ++i)
-      applied[i] = limited ? std::clamp(demanded[i], -options.torque_limit[i], options.torque_limit[i])
-                           : demanded[i];
-  };
-  auto system = [&](const State& s, State& ds, double t) {
-    control(t, s.data());
-    plant.derivatives(s.data(), applied.data(), ds.data());
-    if (nz) controller.integratorDerivative(t, s.data(), s.data() + 4 * n, ds.data() + 4 * n);
-  };
-
-  const OdeSystem ode_system = system;
-  const auto stepper = makeStepper(options.integrator, options.absolute_tolerance, options.relative_tolerance);
-  RunObserver observer(plant, q_desired, options, result);
-
-  const auto wall_start = std::chrono::steady_clock::now();
-  double t = 0.0;
-  controller.start(t, x.data());
-  control(t, x.data());
-  observer.observe(t, x, demanded.data(), applied.data());
-  stepper->restart(ode_system, x, t);
-
-  const bool learns = controller.learns();
-  const UpdateTrigger& trigger = options.trigger;
-  const double inf = std::numeric_limits<double>::infinity();
-  double iteration_start = 0.0;
-  // A speed-limited ramp (SPEC §2) that lasts longer than its nominal S stretches its iteration
-  // by as much, so the update never comes in the middle of the move.
-  double stretch = controller.iterationStretch();
-  double next_timer = (learns && trigger.hasTimer()) ? trigger.period + stretch : inf;
-  double dt = 1e-4;
-  const double time_eps = 1e-12 * std::max(1.0, options.duration);
-  bool settled_early = false;  // stop_when_converged ended the run
-
-  while (t < options.duration - time_eps && !result.diverged) {
-    if (budgetSpent(options, t, wall_start, result)) break;
-    const double target = std::min(options.duration, next_timer);
-    last_good = x;
-    const double t_last_good = t;
-    const StepAttempt attempt = attemptStep(*stepper, ode_system, x, t, dt, target, options.max_step, time_eps, result);
-    if (attempt != StepAttempt::accepted) {
-      if (attempt == StepAttempt::underflow) observer.fail(t, "step size underflow");
-      continue;
-    }
-    control(t, x.data());
-    if (!observer.observe(t, x, demanded.data(), applied.data())) {
-      // Odeint accepts a step whose error estimate is NaN; report the last finite state.
-      x = last_good;
-      t = t_last_good;
-      break;
-    }
-
-    const double since = observer.settledSince();
-    if (t > options.converge_by && std::isnan(since)) {
-      result.cut_off = true;
-      break;
-    }
-    if (options.stop_when_converged && !std::isnan(since) && t - since >= settleWindow(trigger, learns) - time_eps) {
-      settled_early = true;
-      break;
-    }
-    const bool out_of_limits = options.stop_on_limit && !result.limit_exceeded.empty();
-    if (out_of_limits && !learns) {
-      result.stop_reason = "limit exceeded";
-      break;
-    }
-    if (!learns || t >= options.duration - time_eps) continue;
-    double motor_speed = 0.0;
-    for (int i = 3 * n; i < 4 * n; ++i) motor_speed += x[i] * x[i];
-    const bool timer_fired = t >= next_timer - time_eps;
-    if (timer_fired || trigger.velocityFires(t - iteration_start - stretch, std::sqrt(motor_speed))) {
-      if (out_of_limits) {  // the iteration that broke a limit has ended: the search has its excess
-        result.stop_reason = "limit exceeded";
-        break;
-      }
-      UpdateRecord record;
-      record.time = t;
-      record.q = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
-      record.theta = Eigen::Map<const Eigen::VectorXd>(x.data() + n, n);
-      record.error = (q_desired - record.q).norm();
-      controller.update(t, x.data());
-      record.u = controller.feedForward();
-      record.theta_d = controller.motorReference();
-      result.updates.push_back(std::move(record));
-      iteration_start = t;
-      stretch = controller.iterationStretch();
-      next_timer = trigger.hasTimer() ? t + trigger.period + stretch : inf;
-      control(t, x.data());  // the control jumps here: count its peak, show it in the series
-      if (!observer.observe(t, x, demanded.data(), applied.data())) break;
-      stepper->restart(ode_system, x, t);
-    }
-  }
-
-  finishRun(observer, x, t, q_desired, settleWindow(trigger, learns), settled_early, options, result);
-  return result;
+  ContinuousRun run(plant, controller, x0, q_desired, options);
+  return run.run();
 }
 
 }  // namespace ejtune
