@@ -157,6 +157,17 @@ inline bool budgetSpent(const SimulationOptions& options, double t, std::chrono:
   return false;
 }
 
+/// Ends a run at its fixed point (analysis/fixed_point.hpp): the rest recorded, and one observation
+/// at the horizon's end of the state, which stays as it is (the time series' last sample, the
+/// saturated time of the rest when a motor sits on its limit); t is then the horizon's end.
+inline void finishAtFixedPoint(const FastForward& rest, RunObserver& observer, const State& x, const double* demanded,
+                               const double* applied, double& t, const SimulationOptions& options,
+                               SimulationResult& result) {
+  result.fast_forward = rest;
+  t = options.duration;
+  observer.observe(t, x, demanded, applied);
+}
+
 /// The end of a run: its final state, and converged when the band held for a whole settle window
 /// up to the horizon, up to an early stop that asked for exactly that, or up to where a step or
 /// time budget cut the run: what was simulated met the rule, and a budget is no evidence against

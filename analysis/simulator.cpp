@@ -1,5 +1,6 @@
 #include "analysis/simulator.hpp"
 
+#include "analysis/fixed_point.hpp"
 #include "analysis/run_observer.hpp"
 #include "analysis/sampled_simulator.hpp"
 
@@ -63,7 +64,8 @@ class ContinuousRun {
         demanded_(n_),
         applied_(n_),
         stepper_(makeStepper(options.integrator, options.absolute_tolerance, options.relative_tolerance)),
-        observer_(plant, q_desired, options, result_) {
+        observer_(plant, q_desired, options, result_),
+        watch_(fixedPointWatch(plant, controller, q_desired, options)) {
     result_.controller = controller.name();
     Eigen::Map<Eigen::VectorXd>(x_.data(), 4 * n_) = x0;
     system_ = [this](const State& s, State& ds, double t) {
@@ -146,8 +148,8 @@ class ContinuousRun {
     return false;
   }
 
-  // Ends the iteration where the trigger fires: the update and the jump of the control. Returns
-  // false when the run ends here.
+  // Ends the iteration where the trigger fires: the update, the jump of the control, and the
+  // fast-forward once the run sits at its fixed point. Returns false when the run ends here.
   bool iterationGoesOn(bool out_of_limits) {
     const UpdateTrigger& trigger = options_.trigger;
     const bool timer_fired = t_ >= next_timer_ - time_eps_;
@@ -162,6 +164,12 @@ class ContinuousRun {
     next_timer_ = trigger.hasTimer() ? t_ + trigger.period + stretch_ : kNever;
     control(t_, x_.data());  // the control jumps here: count its peak, show it in the series
     if (!observer_.observe(t_, x_, demanded_.data(), applied_.data())) return false;
+    // Only the timer's ends are on the clock; a velocity-ended iteration ends at a step end.
+    const UpdateRecord& learned = result_.updates.back();
+    if (const auto rest = watch_ ? watch_->update(t_, x_.data(), learned.u, learned.theta_d, timer_fired) : std::nullopt) {
+      finishAtFixedPoint(*rest, observer_, x_, demanded_.data(), applied_.data(), t_, options_, result_);
+      return false;
+    }
     stepper_->restart(system_, x_, t_);
     return true;
   }
@@ -179,6 +187,7 @@ class ContinuousRun {
   OdeSystem system_;
   std::unique_ptr<AdaptiveStepper> stepper_;
   RunObserver observer_;
+  std::optional<FixedPointWatch> watch_;
   std::chrono::steady_clock::time_point wall_start_;
   double t_ = 0.0, dt_ = 1e-4;
   double iteration_start_ = 0.0, stretch_ = 0.0, next_timer_ = kNever;

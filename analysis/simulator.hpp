@@ -54,6 +54,9 @@ struct SimulationOptions {
   /// run ends at the first step outside the band (its t_c is then certainly later) and reports
   /// cut_off. A run with t_c ≤ converge_by is simulated exactly as without it.
   double converge_by = std::numeric_limits<double>::infinity();
+  /// Once the run sits at its fixed point, finish the horizon without integrating it
+  /// (analysis/fixed_point.hpp, SimulationResult::fast_forward). Off: every second is simulated.
+  bool fast_forward = true;
   const std::atomic<bool>* cancel = nullptr;  ///< set to stop early (Ctrl-C); the run so far is kept
 
   /// The first option out of its domain (simulation_options.cpp), named with its flag.
