@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "analysis/fixed_point.hpp"
 #include "analysis/run_observer.hpp"
 
 namespace ejtune {
@@ -119,6 +120,7 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
   const OdeSystem ode_system = [&](const State& s, State& ds, double) { plant.derivatives(s.data(), held->data(), ds.data()); };
   const auto stepper = makeStepper(options.integrator, options.absolute_tolerance, options.relative_tolerance);
   RunObserver observer(plant, q_desired, options, result);
+  std::optional<FixedPointWatch> watch = fixedPointWatch(plant, controller, q_desired, options);
 
   const auto wall_start = std::chrono::steady_clock::now();
   const double time_eps = 1e-12 * std::max(1.0, options.duration);
@@ -138,6 +140,15 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
     line.push(k, command, controller.demanded());
     held = &line.applied();
     if (!observer.observe(t, x, line.demanded().data(), held->data())) break;
+    if (watch && controller.updated()) {  // updates come on the sample grid: by the clock
+      const Eigen::VectorXd& u = controller.learnedTorque();
+      const bool at_rest = watch->controllerAtRest(controller.velocity(), *held, command, u);
+      if (const auto rest = watch->update(t, x.data(), u, controller.learnedReference(), at_rest)) {
+        // The rest runs on the command just sent (the delay line holds it within resolution).
+        finishAtFixedPoint(*rest, observer, x, controller.demanded().data(), command.data(), t, options, result);
+        break;
+      }
+    }
 
     // The interval to the next sample, the torque held.
     const double t_next = std::min(options.duration, static_cast<double>(k + 1) / sampling.rate);

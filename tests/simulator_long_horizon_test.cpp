@@ -158,6 +158,47 @@ TEST(FastForward, EndlessHorizonCostsItsSimulatedPart) {
   EXPECT_LE(r.final_error, r.fast_forward->resolution);
 }
 
+SimulationOptions sampled(double duration, UpdateTrigger::Kind kind = UpdateTrigger::Kind::timer) {
+  SimulationOptions o = timer(duration);
+  o.trigger.kind = kind;
+  o.sampling.rate = 1000.0;  // a 1-kHz controller, one sample of delay
+  o.sampling.delay = 1;
+  return o;
+}
+
+// The sampled loop: its updates come on the sample grid, with the timer (from t = 48 s) and with
+// the velocity trigger (every 0.5 s once at rest: the dwell on the grid), and the fast-forward
+// reports what integrating the rest, sample by sample, does.
+TEST(FastForward, SampledLoopMatchesTheIntegratedRun) {
+  for (const auto& [kind, duration] : {std::pair{UpdateTrigger::Kind::timer, 60.0}, {UpdateTrigger::Kind::velocity, 90.0}}) {
+    SCOPED_TRACE(testing::Message() << "trigger " << toString(kind) << ", " << duration << " s");
+    const SimulationResult fast = run(sampled(duration, kind));
+    expectSameRun(fast, run(integrated(sampled(duration, kind))));
+    EXPECT_LT(fast.steps, duration * 1000.0);
+  }
+}
+
+// Position noise: every sample reads a new draw, no update repeats the last, and nothing is
+// fast-forwarded; a budget that cuts such a run after the band held for a settle window still
+// leaves it converged, with the t_c of the run that was not cut.
+TEST(FastForward, NotWithPositionNoiseWhereTheBudgetRuleStillHolds) {
+  SimulationOptions noisy = sampled(30.0);
+  noisy.sampling.position_noise = 1e-7;
+  const SimulationResult truth = run(noisy);
+  ASSERT_TRUE(truth.converged);
+  EXPECT_FALSE(truth.fast_forward.has_value());
+  SimulationOptions endless = noisy;
+  endless.duration = 1e8;
+  endless.max_steps = truth.steps;
+  const SimulationResult cut = run(endless);
+  EXPECT_FALSE(cut.fast_forward.has_value());
+  EXPECT_TRUE(cut.budget_cut);
+  EXPECT_NEAR(cut.final_time, 30.0, 0.01);
+  EXPECT_TRUE(cut.converged);
+  ASSERT_TRUE(cut.convergence_time.has_value());
+  EXPECT_DOUBLE_EQ(*cut.convergence_time, *truth.convergence_time);
+}
+
 // Where the rest is not known, nothing is fast-forwarded: a velocity trigger ends each iteration at
 // an integrator step, which error control places anew each time (the seed's lengths differ by
 // ~5 ms at rest); and a run that is not at its fixed point (the seed's "low-kd200" scenario oscillates).
