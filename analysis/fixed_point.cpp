@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "analysis/run_observer.hpp"
+
 namespace ejtune {
 
 namespace {
@@ -35,7 +37,6 @@ FixedPointWatch::FixedPointWatch(const ElasticJointPlant& plant, const Iterative
       atol_(options.absolute_tolerance),
       rtol_(options.relative_tolerance),
       duration_(options.duration),
-      time_eps_(1e-12 * std::max(1.0, options.duration)),
       last_u_(Eigen::VectorXd::Zero(n_)),
       last_theta_d_(q_desired) {}
 
@@ -76,7 +77,7 @@ FastForward FixedPointWatch::rest(double t, double period, const double* x) cons
   FastForward f;
   f.from = t;
   f.period = period;
-  f.updates = updatesBefore(duration_ - time_eps_, t, period);
+  f.updates = updatesBefore(duration_ - timeTolerance(duration_), t, period);
   f.last_update = t + static_cast<double>(f.updates) * period;
   for (int j = 0; j < n_; ++j) {
     f.deviation = std::max({f.deviation, std::abs(x[j] - q_desired_[j]), std::abs(x[n_ + j] - theta_star_[j])});
@@ -89,7 +90,7 @@ std::optional<FastForward> FixedPointWatch::update(double t, const double* x, co
                                                    const Eigen::VectorXd& theta_d, bool loop_ready) {
   const double period = t - last_time_;
   const bool at_fixed_point = loop_ready && atFixedPoint(x, u, theta_d);
-  const bool repeats = at_fixed_point && last_at_fixed_point_ && std::abs(period - last_period_) <= time_eps_;
+  const bool repeats = at_fixed_point && last_at_fixed_point_ && std::abs(period - last_period_) <= timeTolerance(t);
   last_at_fixed_point_ = at_fixed_point;
   last_period_ = period;
   last_time_ = t;

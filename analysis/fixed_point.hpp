@@ -59,7 +59,7 @@ class FixedPointWatch {
 
   int n_;
   Eigen::VectorXd q_desired_, theta_star_, u_star_, stiffness_, law_gain_;
-  double atol_, rtol_, duration_, time_eps_;
+  double atol_, rtol_, duration_;
   Eigen::VectorXd last_u_, last_theta_d_;  // what the previous update learned (u_0 = 0, θ_{d,0} = q_d)
   double last_time_ = 0.0, last_period_ = -1.0;
   bool last_at_fixed_point_ = false;

@@ -111,13 +111,18 @@ class RunObserver {
   double settled_since_ = NAN;
 };
 
+/// How close two times must be to count as one [s]: 1e-12 of the time compared (at least of 1 s).
+/// Relative to that time, not to the horizon: a 1e8-s horizon must not snap a step near t = 50 s
+/// to its target by 1e-4 s, nor make its first minute another simulation than a 60-s run's.
+inline double timeTolerance(double t) { return 1e-12 * std::max(1.0, std::abs(t)); }
+
 enum class StepAttempt { accepted, rejected, underflow };
 
 /// One attempted step towards target, clipped to land on it, in both simulators: dt carries the
 /// stepper's suggestion (kept unless the step was shortened to land on an event), t snaps to the
 /// target it reached; a rejected step shrinks dt, below 1e-14 t it is an underflow.
 inline StepAttempt attemptStep(AdaptiveStepper& stepper, const OdeSystem& system, State& x, double& t, double& dt,
-                               double target, double max_step, double time_eps, SimulationResult& result) {
+                               double target, double max_step, SimulationResult& result) {
   double step = std::min({dt, target - t, max_step});
   const bool clipped = step < dt;
   if (!stepper.tryStep(system, x, t, step)) {
@@ -127,7 +132,7 @@ inline StepAttempt attemptStep(AdaptiveStepper& stepper, const OdeSystem& system
   }
   ++result.steps;
   dt = clipped ? std::max(dt, step) : step;
-  if (std::abs(t - target) <= time_eps) t = target;
+  if (std::abs(t - target) <= timeTolerance(target)) t = target;
   return StepAttempt::accepted;
 }
 
@@ -176,7 +181,6 @@ inline void finishRun(const RunObserver& observer, const State& x, double t, con
                       double settle_window, bool settled_early, const SimulationOptions& options,
                       SimulationResult& result) {
   const int n = static_cast<int>(q_desired.size());
-  const double time_eps = 1e-12 * std::max(1.0, options.duration);
   result.final_time = t;
   result.final_q = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
   result.final_theta = Eigen::Map<const Eigen::VectorXd>(x.data() + n, n);
@@ -184,8 +188,8 @@ inline void finishRun(const RunObserver& observer, const State& x, double t, con
   result.torque_limited = options.torque_limit.size() == n &&
                           (result.peak_demanded_torque.array() > options.torque_limit.array() * (1.0 + 1e-12)).any();
   const double since = observer.settledSince();
-  if (!result.diverged && !std::isnan(since) && t - since >= settle_window - time_eps &&
-      (settled_early || result.budget_cut || t >= options.duration - time_eps)) {
+  if (!result.diverged && !std::isnan(since) && t - since >= settle_window - timeTolerance(t) &&
+      (settled_early || result.budget_cut || t >= options.duration - timeTolerance(options.duration))) {
     result.converged = true;
     result.convergence_time = since;
   }

@@ -74,13 +74,12 @@ bool integrateInterval(AdaptiveStepper& stepper, const OdeSystem& system, State&
                        double& dt, double t_next, const double* demanded, const double* applied, RunObserver& observer,
                        std::chrono::steady_clock::time_point wall_start, bool& settled_early,
                        const SimulationOptions& options, SimulationResult& result) {
-  const double time_eps = 1e-12 * std::max(1.0, options.duration);
   const double window = settleWindow(options.trigger, true);
-  while (t < t_next - time_eps) {
+  while (t < t_next - timeTolerance(t_next)) {
     if (budgetSpent(options, t, wall_start, result)) return true;
     last_good = x;
     const double t_last_good = t;
-    const StepAttempt attempt = attemptStep(stepper, system, x, t, dt, t_next, options.max_step, time_eps, result);
+    const StepAttempt attempt = attemptStep(stepper, system, x, t, dt, t_next, options.max_step, result);
     if (attempt == StepAttempt::underflow) {
       observer.fail(t, "step size underflow");
       return true;
@@ -93,7 +92,7 @@ bool integrateInterval(AdaptiveStepper& stepper, const OdeSystem& system, State&
     }
     const double since = observer.settledSince();
     if (t > options.converge_by && std::isnan(since)) return result.cut_off = true;
-    if (options.stop_when_converged && !std::isnan(since) && t - since >= window - time_eps)
+    if (options.stop_when_converged && !std::isnan(since) && t - since >= window - timeTolerance(t))
       return settled_early = true;
   }
   return false;
@@ -123,10 +122,10 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
   std::optional<FixedPointWatch> watch = fixedPointWatch(plant, controller, q_desired, options);
 
   const auto wall_start = std::chrono::steady_clock::now();
-  const double time_eps = 1e-12 * std::max(1.0, options.duration);
+  const double end_eps = timeTolerance(options.duration);  // t within it of the horizon is at the horizon
   double t = 0.0, dt = std::min(1e-4, sampling.period());
   bool settled_early = false, stop = false;
-  for (long k = 0; !stop && t < options.duration - time_eps; ++k) {
+  for (long k = 0; !stop && t < options.duration - end_eps; ++k) {
     // The sample: read, compute, send; the motor gets what was sent d samples ago.
     encoders.read(x, q_read, theta_read);
     const Eigen::VectorXd& command = controller.step(t, theta_read, q_read);

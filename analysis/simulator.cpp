@@ -59,7 +59,7 @@ class ContinuousRun {
         nz_(controller.integratorStates()),
         limited_(options.torque_limit.size() == n_),
         learns_(controller.learns()),
-        time_eps_(1e-12 * std::max(1.0, options.duration)),
+        end_eps_(timeTolerance(options.duration)),
         x_(4 * n_ + nz_, 0.0),
         demanded_(n_),
         applied_(n_),
@@ -79,7 +79,7 @@ class ContinuousRun {
 
   SimulationResult run() {
     start();
-    while (t_ < options_.duration - time_eps_ && !result_.diverged)
+    while (t_ < options_.duration - end_eps_ && !result_.diverged)
       if (!advance()) break;
     finishRun(observer_, x_, t_, q_desired_, settleWindow(options_.trigger, learns_), settled_early_, options_,
               result_);
@@ -115,7 +115,7 @@ class ContinuousRun {
     const double t_last_good = t_;
     const double target = std::min(options_.duration, next_timer_);
     const StepAttempt attempt =
-        attemptStep(*stepper_, system_, x_, t_, dt_, target, options_.max_step, time_eps_, result_);
+        attemptStep(*stepper_, system_, x_, t_, dt_, target, options_.max_step, result_);
     if (attempt != StepAttempt::accepted) {
       if (attempt == StepAttempt::underflow) observer_.fail(t_, "step size underflow");
       return true;  // a failure is a divergence: the loop ends on it
@@ -133,7 +133,7 @@ class ContinuousRun {
       result_.stop_reason = "limit exceeded";
       return false;
     }
-    if (!learns_ || t_ >= options_.duration - time_eps_) return true;
+    if (!learns_ || t_ >= options_.duration - end_eps_) return true;
     return iterationGoesOn(out_of_limits);
   }
 
@@ -143,7 +143,7 @@ class ContinuousRun {
     const double since = observer_.settledSince();
     if (t_ > options_.converge_by && std::isnan(since)) return result_.cut_off = true;
     const double window = settleWindow(options_.trigger, learns_);
-    if (options_.stop_when_converged && !std::isnan(since) && t_ - since >= window - time_eps_)
+    if (options_.stop_when_converged && !std::isnan(since) && t_ - since >= window - timeTolerance(t_))
       return settled_early_ = true;
     return false;
   }
@@ -152,7 +152,7 @@ class ContinuousRun {
   // fast-forward once the run sits at its fixed point. Returns false when the run ends here.
   bool iterationGoesOn(bool out_of_limits) {
     const UpdateTrigger& trigger = options_.trigger;
-    const bool timer_fired = t_ >= next_timer_ - time_eps_;
+    const bool timer_fired = t_ >= next_timer_ - timeTolerance(next_timer_);
     if (!timer_fired && !trigger.velocityFires(t_ - iteration_start_ - stretch_, motorSpeed(x_, n_))) return true;
     if (out_of_limits) {  // the iteration that broke a limit has ended: the search has its excess
       result_.stop_reason = "limit exceeded";
@@ -180,7 +180,7 @@ class ContinuousRun {
   const SimulationOptions& options_;
   const int n_, nz_;
   const bool limited_, learns_;
-  const double time_eps_;
+  const double end_eps_;  // t within it of the horizon is at the horizon
   SimulationResult result_;
   State x_, last_good_;  // last_good_: the state before the current step
   std::vector<double> demanded_, applied_;

@@ -137,7 +137,8 @@ TEST(FastForward, ContinuousLoopMatchesTheIntegratedRun) {
 
 // A horizon of 1e8 s costs what its simulated part does, and says the same: converged with the
 // t_c of the 60-s run, 33 333 333 updates (every 3 s before the end), a series of the simulated
-// part and one sample at the end.
+// part and one sample at the end. Its simulated part is the 60-s run's, step for step (times are
+// compared to 1e-12 of themselves, not of the horizon: 1e-4 s here would snap steps).
 TEST(FastForward, EndlessHorizonCostsItsSimulatedPart) {
   SimulationOptions endless = timer(1e8);
   endless.record_series = true;
@@ -156,6 +157,11 @@ TEST(FastForward, EndlessHorizonCostsItsSimulatedPart) {
   EXPECT_EQ(r.series.time.back(), 1e8);
   EXPECT_EQ(r.series.state.back(), r.series.state[r.series.time.size() - 2]);  // the rest is the state it was found in
   EXPECT_LE(r.final_error, r.fast_forward->resolution);
+  const SimulationResult minute_fast = run(timer(60.0));
+  ASSERT_TRUE(minute_fast.fast_forward.has_value());
+  EXPECT_EQ(r.steps, minute_fast.steps);
+  EXPECT_EQ(r.fast_forward->from, minute_fast.fast_forward->from);
+  EXPECT_EQ(r.final_error, minute_fast.final_error);
 }
 
 SimulationOptions sampled(double duration, UpdateTrigger::Kind kind = UpdateTrigger::Kind::timer) {
