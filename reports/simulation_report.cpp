@@ -25,6 +25,13 @@ std::vector<RenderedFigure> writeSimulationReport(const std::string& dir, const 
   std::vector<std::vector<std::string>> rows;
   for (size_t i = 0; i < run.updates.size(); ++i)
     rows.push_back({std::to_string(i + 1), formatNumber(run.updates[i].time, 4), formatNumber(run.updates[i].error, 3)});
+  if (run.fast_forward && run.fast_forward->updates > 0) {  // one row for the rest: the same update, every period
+    const FastForward& f = *run.fast_forward;
+    rows.push_back({std::to_string(run.updates.size() + 1) + " – " + std::to_string(run.updateCount()),
+                    formatNumber(f.from + f.period, 4) + " – " + formatNumber(f.last_update, 10) + ", every " +
+                        formatNumber(f.period, 4) + " (fast-forwarded)",
+                    formatNumber(run.updates.back().error, 3)});
+  }
   if (!rows.empty()) page.table({"update", "t [s]", "‖q_d − q‖ just before [rad]"}, rows);
   for (const auto& f : figures) page.figure(f);
   page.paragraph("Files: timeseries.csv, summary.json, and per figure its data (.dat), gnuplot script (.gp), SVG and PNG.");

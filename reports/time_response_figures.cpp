@@ -1,8 +1,11 @@
 #include "reports/time_response_figures.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 #include <sstream>
+
+#include "model/text_format.hpp"
 
 namespace ejtune {
 namespace {
@@ -69,14 +72,32 @@ std::string plotJoints(const std::string& file, int n, int first_column, const s
   return "plot " + jointCurves(file, n, std::nullopt, first_column, "lines", "", title_format);
 }
 
+// Where the figures end: the end of the run, or where its fast-forward began. The rest is
+// constant, and drawn to its end (1e8 s, say) it would squeeze the run into the first pixel.
+double drawnUntil(const SimulationResult& run) { return run.fast_forward ? run.fast_forward->from : run.final_time; }
+
+// The samples of a series up to `end` (the series is in time order).
+size_t samplesUntil(const TimeSeries& series, double end) {
+  return static_cast<size_t>(std::upper_bound(series.time.begin(), series.time.end(), end) - series.time.begin());
+}
+
+// What a caption adds for a fast-forwarded run: where the figure ends, and why.
+std::string restNote(const SimulationResult& run) {
+  if (!run.fast_forward) return "";
+  const FastForward& f = *run.fast_forward;
+  return " From t = " + formatNumber(f.from, 6) + " s the run sat at its fixed point: the remaining " +
+         formatNumber(run.final_time - f.from, 10) + " s (" + std::to_string(f.updates) +
+         " more updates) are constant and not drawn.";
+}
+
 // u_i (or θ_{d,i}) is held from one update to the next: rows (t, value) with the first at
-// t = 0 and a last one at the end of the run, for `with steps`.
+// t = 0 and a last one where the figure ends, for `with steps`.
 template <class Get>
 std::string stairs(const SimulationResult& run, const Eigen::VectorXd& start, const std::string& header, Get get) {
   Table t(header);
   t.row({0.0}, start);
   for (const auto& u : run.updates) t.row({u.time}, get(u));
-  t.row({run.final_time}, run.updates.empty() ? start : get(run.updates.back()));
+  t.row({drawnUntil(run)}, run.updates.empty() ? start : get(run.updates.back()));
   return t.str();
 }
 
@@ -89,13 +110,16 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
   const Eigen::VectorXd& qd = input.q_desired;
   std::vector<Figure> figures;
   const std::string marks = updateMarks(run);
+  const double end = drawnUntil(run);
+  const size_t drawn = samplesUntil(series, end);
+  const std::string rest = restNote(run);
 
   {  // joint errors (seed Figures 5, 8, 11, 17, 20)
     Figure f;
     f.name = prefix + "-errors";
-    f.caption = input.label + ": joint errors q_d,i − q_i over time; dashed lines mark the updates.";
+    f.caption = input.label + ": joint errors q_d,i − q_i over time; dashed lines mark the updates." + rest;
     Table t("t [s]  " + joinedNames("e", n) + "   (e_i = q_d,i - q_i [rad])");
-    for (size_t k = 0; k < series.time.size(); ++k) t.row({series.time[k]}, qd - series.state[k].head(n));
+    for (size_t k = 0; k < drawn; ++k) t.row({series.time[k]}, qd - series.state[k].head(n));
     f.data = {{f.name + ".dat", t.str()}};
     f.body = "set title " + gnuplotQuote(input.label + ": joint errors") +
              "\nset xlabel 't [s]'\nset ylabel 'q_{d,i} − q_i [rad]'\n" + marks + plotJoints(f.name + ".dat", n, 2, "joint %d") + "\n";
@@ -104,10 +128,10 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
   {  // θ and δ (seed Figures 6, 9, 12, 18, 21)
     Figure f;
     f.name = prefix + "-theta-delta";
-    f.caption = input.label + ": motor positions θ_i (top) and joint deflections δ_i = θ_i − q_i (bottom).";
+    f.caption = input.label + ": motor positions θ_i (top) and joint deflections δ_i = θ_i − q_i (bottom)." + rest;
     f.height = 720;
     Table t("t [s]  " + joinedNames("theta", n) + "  " + joinedNames("delta", n) + "   [rad]");
-    for (size_t k = 0; k < series.time.size(); ++k) {
+    for (size_t k = 0; k < drawn; ++k) {
       const Eigen::VectorXd q = series.state[k].head(n), theta = series.state[k].segment(n, n);
       t.row(series.time[k], theta, theta - q);
     }
@@ -122,9 +146,9 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
   {  // applied torques (seed Figures 7, 10, 13, 19, 22)
     Figure f;
     f.name = prefix + "-torques";
-    f.caption = input.label + ": applied motor torques u_i(t); the steps at the updates are the jumps of θ_d and u_i.";
+    f.caption = input.label + ": applied motor torques u_i(t); the steps at the updates are the jumps of θ_d and u_i." + rest;
     Table t("t [s]  " + joinedNames("u", n) + "   [Nm]");
-    for (size_t k = 0; k < series.time.size(); ++k) t.row({series.time[k]}, series.torque[k]);
+    for (size_t k = 0; k < drawn; ++k) t.row({series.time[k]}, series.torque[k]);
     f.data = {{f.name + ".dat", t.str()}};
     f.body = "set title " + gnuplotQuote(input.label + ": applied torques") +
              "\nset xlabel 't [s]'\nset ylabel 'u_i [Nm]'\n" + marks + plotJoints(f.name + ".dat", n, 2, "u_{%d}") + "\n";
@@ -135,12 +159,12 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
     {  // learned u_i against g(q_d) (seed Figure 14)
       Figure f;
       f.name = prefix + "-learned-u";
-      f.caption = input.label + ": the learned feed-forward u_i (steps) against the gravity torque g_i(q_d) it should reach (dashed).";
+      f.caption = input.label + ": the learned feed-forward u_i (steps) against the gravity torque g_i(q_d) it should reach (dashed)." + rest;
       std::string data = stairs(run, Eigen::VectorXd::Zero(n), "t [s]  " + joinedNames("u", n) + "   learned feed-forward [Nm]",
                                 [](const UpdateRecord& u) { return u.u; });
       Table g("t [s]  " + joinedNames("g", n) + "   g(q_d) [Nm]");
       g.row({0.0}, input.gravity_at_target);
-      g.row({run.final_time}, input.gravity_at_target);
+      g.row({end}, input.gravity_at_target);
       data += "\n\n" + g.str();
       f.data = {{f.name + ".dat", data}};
       const std::string file = f.name + ".dat";
@@ -153,13 +177,13 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
     {  // θ_{d,i} against q_d (seed Figure 15)
       Figure f;
       f.name = prefix + "-theta-d";
-      f.caption = input.label + ": the learned motor reference θ_d,i (steps) against q_d,i (dashed) and its limit q_d,i + (K⁻¹g(q_d))_i (dotted).";
+      f.caption = input.label + ": the learned motor reference θ_d,i (steps) against q_d,i (dashed) and its limit q_d,i + (K⁻¹g(q_d))_i (dotted)." + rest;
       std::string data = stairs(run, qd, "t [s]  " + joinedNames("theta_d", n) + "   learned motor reference [rad]",
                                 [](const UpdateRecord& u) { return u.theta_d; });
       const Eigen::VectorXd limit = qd + input.gravity_at_target.cwiseQuotient(input.stiffness);
       Table t("t [s]  " + joinedNames("q_d", n) + "  " + joinedNames("limit", n) + "   q_d and q_d + K^-1 g(q_d) [rad]");
       t.row(0.0, qd, limit);
-      t.row(run.final_time, qd, limit);
+      t.row(end, qd, limit);
       data += "\n\n" + t.str();
       f.data = {{f.name + ".dat", data}};
       const std::string file = f.name + ".dat";
@@ -175,11 +199,11 @@ std::vector<Figure> timeResponseFigures(const std::string& prefix, const TimeRes
     const TimeSeries& pd = input.baseline->series;
     Figure f;
     f.name = prefix + "-pd-vs-iterative";
-    f.caption = input.label + ": joint errors of the iterative scheme (solid) and of the PD with the same K_P/β and K_D and no gravity compensation (dashed); they agree until the first update.";
+    f.caption = input.label + ": joint errors of the iterative scheme (solid) and of the PD with the same K_P/β and K_D and no gravity compensation (dashed); they agree until the first update." + rest;
     Table a("t [s]  " + joinedNames("e", n) + "   iterative, e_i = q_d,i - q_i [rad]");
-    for (size_t k = 0; k < series.time.size(); ++k) a.row({series.time[k]}, qd - series.state[k].head(n));
+    for (size_t k = 0; k < drawn; ++k) a.row({series.time[k]}, qd - series.state[k].head(n));
     Table b("t [s]  " + joinedNames("e", n) + "   PD without gravity compensation [rad]");
-    for (size_t k = 0; k < pd.time.size(); ++k) b.row({pd.time[k]}, qd - pd.state[k].head(n));
+    for (size_t k = 0; k < samplesUntil(pd, end); ++k) b.row({pd.time[k]}, qd - pd.state[k].head(n));
     f.data = {{f.name + ".dat", a.str() + "\n\n" + b.str()}};
     const std::string file = f.name + ".dat";
     f.body = "set title " + gnuplotQuote(input.label + ": PD vs iterative scheme") +
