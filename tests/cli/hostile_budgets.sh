@@ -24,8 +24,13 @@ run() {
   [[ "$(json_field "$WORK/stdout" 'type(j).__name__')" == dict ]] || fail "$label: stdout is not JSON"
 }
 
-# An endless horizon: the wall-clock budget ends it, and the result says where.
+# An endless horizon: a run that settles at its fixed point finishes it at once (fast-forward,
+# tests/cli/simulate_fast_forward.sh); one that never does (encoder noise) ends at the wall-clock
+# budget, and the result says where.
 run "simulate --duration 1e9" 60 simulate "$SEED" "${GAINS[@]}" "${SCEN[@]}" --duration 1e9 --max-seconds 1 --json
+expect_json "endless run at its fixed point: fast-forwarded" '"fast_forward" in j and j["converged"]' True
+run "simulate --duration 1e9, noisy" 60 simulate "$SEED" "${GAINS[@]}" "${SCEN[@]}" --control-rate 1000 \
+  --position-noise 1e-7 --duration 1e9 --max-seconds 1 --json
 expect_json "endless run: stopped by the time budget" '"time budget of 1 s reached at t = " in j["stopped"]' True
 expect_json "endless run: not diverged" 'j["diverged"]' False
 grep -qF "time budget of 1 s reached at t =" "$WORK/stderr" || fail "endless run: no note on stderr"
