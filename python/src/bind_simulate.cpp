@@ -52,6 +52,8 @@ void bindSimulate(py::module_& m) {
           "u", [](const SimulationRun& r) { return toMatrix(r.result.series.torque, 0, r.dof); },
           "applied torque [Nm], shape (m, n)")
       .def_property_readonly("updates", [](const SimulationRun& r) { return r.result.updates; })
+      .def_property_readonly("update_count", [](const SimulationRun& r) { return r.result.updateCount(); },
+                             "every update of the horizon, the fast-forwarded ones included")
       .def_property_readonly("converged", [](const SimulationRun& r) { return r.result.converged; })
       .def_property_readonly("convergence_time", [](const SimulationRun& r) { return r.result.convergence_time; })
       .def_property_readonly("diverged", [](const SimulationRun& r) { return r.result.diverged; })
@@ -100,6 +102,7 @@ void bindSimulate(py::module_& m) {
         o.max_seconds = kw.number("max_seconds", 120.0);
         if (const auto steps = kw.count("max_steps", 1)) o.max_steps = *steps;
         o.record_series = kw.flag("series", true);  // t, q, theta, u (False: a long run's memory)
+        o.fast_forward = kw.flag("fast_forward", true);  // False: integrate a run at its fixed point to the end
         kw.raise(o.problem());
         const Eigen::VectorXd ki = kw.vector("ki", n).value_or(Eigen::VectorXd(0.5 * set.gains.kp / set.gains.beta));
         if ((ki.array() < 0).any()) kw.fail("ki", "K_I must be non-negative");
@@ -140,7 +143,9 @@ void bindSimulate(py::module_& m) {
       "One closed-loop run (SPEC §2). Keywords as `ejtune simulate`: kp, kd, beta (or gains=FILE), q0, qd, "
       "gamma, trigger, period (3.0), threshold, min_dwell, ramp, ramp_speed, duration (12.0), tol, controller, "
       "model, ki, rtol, atol, integrator, max_steps, max_seconds, torque_limit, speed_limit, "
-      "spring_torque_limit, no_limits, stiffness, out; series=False keeps no time series (t, q, theta empty).");
+      "spring_torque_limit, no_limits, stiffness, out; series=False keeps no time series (t, q, theta empty); "
+      "fast_forward=False integrates a run that sits at its fixed point to its end (to_dict()['fast_forward'] says "
+      "when it was not).");
 }
 
 }  // namespace ejtune::python

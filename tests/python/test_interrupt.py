@@ -14,9 +14,10 @@ arm = ejtune.load_arm(sys.argv[1])
 print("start", flush=True)
 started = time.monotonic()
 try:
-    # hours of simulated time with a tiny step limit: minutes of work if not interrupted
+    # hours of simulated time, every second integrated: minutes of work if not interrupted
     ejtune.simulate(arm, kp=[600, 500, 400], kd=200, beta=0.47, q0=[-math.pi / 2, 0, 0],
-                    qd=[math.pi / 4, 0, math.pi / 2], duration=1e5, max_seconds=600, series=False)
+                    qd=[math.pi / 4, 0, math.pi / 2], duration=1e5, max_seconds=600, series=False,
+                    fast_forward=False)
     print("finished")
 except KeyboardInterrupt:
     print("interrupted after %.2f s" % (time.monotonic() - started), flush=True)
@@ -49,7 +50,8 @@ def test_other_threads_run_during_a_simulation(ejtune, seed_arm):
 
     t = threading.Thread(target=count)
     t.start()
-    ejtune.simulate(seed_arm, kp=[600, 500, 400], kd=200, beta=0.47, q0=[0, 0, 0], qd=[0.5, 0, 0], duration=300, series=False)
+    ejtune.simulate(seed_arm, kp=[600, 500, 400], kd=200, beta=0.47, q0=[0, 0, 0], qd=[0.5, 0, 0], duration=300, series=False,
+                    fast_forward=False)
     stop.set()
     t.join()
     assert len(ticks) > 5

@@ -78,3 +78,15 @@ def test_pi_expressions_and_broadcasts_are_accepted(ejtune, seed_arm):
     run = ejtune.simulate(seed_arm, kp="600,500,400", kd=200, beta=0.47, q0="-pi/2,0,0", qd="pi/4,0,pi/2",
                           duration=3.5)
     assert len(run.updates) == 1
+
+
+def test_endless_horizon_is_fast_forwarded(ejtune, seed_arm):
+    # Issue 25: at its fixed point (t = 51 s here) the rest of the horizon is not integrated; the
+    # result counts its updates and says from where. fast_forward=False integrates every second.
+    endless = ejtune.simulate(seed_arm, **{**HIGH, "duration": 1e8})
+    truth = ejtune.simulate(seed_arm, **{**HIGH, "duration": 60.0, "fast_forward": False})
+    assert endless.converged and endless.convergence_time == truth.convergence_time
+    f = endless.to_dict()["fast_forward"]
+    assert f["from"] < 60.0 and endless.update_count == 33333333 == len(endless.updates) + f["updates"]
+    assert endless.final_time == 1e8 and len(endless.t) < len(truth.t) + 2
+    assert "fast_forward" not in truth.to_dict() and truth.update_count == len(truth.updates) == 19
