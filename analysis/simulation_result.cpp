@@ -28,7 +28,8 @@ std::string fastForwardText(const FastForward& f, size_t simulated, double end, 
   std::ostringstream s;
   s.precision(10);
   if (f.updates == 1)
-    s << "  update " << simulated + 1 << " at t = " << f.last_update << " s (fast-forwarded): error " << error << " rad\n";
+    s << "  update " << simulated + 1 << " at t = " << f.last_update << " s (fast-forwarded): error " << error
+      << " rad\n";
   else if (f.updates > 1)
     s << "  updates " << simulated + 1 << " to " << simulated + f.updates << " at t = " << f.from + f.period << ", "
       << f.from + 2 * f.period << ", .., " << f.last_update << " s (fast-forwarded): error " << error << " rad each\n";

@@ -166,7 +166,8 @@ class ContinuousRun {
     if (!observer_.observe(t_, x_, demanded_.data(), applied_.data())) return false;
     // Only the timer's ends are on the clock; a velocity-ended iteration ends at a step end.
     const UpdateRecord& learned = result_.updates.back();
-    if (const auto rest = watch_ ? watch_->update(t_, x_.data(), learned.u, learned.theta_d, timer_fired) : std::nullopt) {
+    const auto rest = watch_ ? watch_->update(t_, x_.data(), learned.u, learned.theta_d, timer_fired) : std::nullopt;
+    if (rest) {
       finishAtFixedPoint(*rest, observer_, x_, demanded_.data(), applied_.data(), t_, options_, result_);
       return false;
     }

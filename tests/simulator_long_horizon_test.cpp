@@ -176,7 +176,8 @@ SimulationOptions sampled(double duration, UpdateTrigger::Kind kind = UpdateTrig
 // the velocity trigger (every 0.5 s once at rest: the dwell on the grid), and the fast-forward
 // reports what integrating the rest, sample by sample, does.
 TEST(FastForward, SampledLoopMatchesTheIntegratedRun) {
-  for (const auto& [kind, duration] : {std::pair{UpdateTrigger::Kind::timer, 60.0}, {UpdateTrigger::Kind::velocity, 90.0}}) {
+  using Kind = UpdateTrigger::Kind;
+  for (const auto& [kind, duration] : {std::pair{Kind::timer, 60.0}, {Kind::velocity, 90.0}}) {
     SCOPED_TRACE(testing::Message() << "trigger " << toString(kind) << ", " << duration << " s");
     const SimulationResult fast = run(sampled(duration, kind));
     expectSameRun(fast, run(integrated(sampled(duration, kind))));
@@ -206,8 +207,9 @@ TEST(FastForward, NotWithPositionNoiseWhereTheBudgetRuleStillHolds) {
 }
 
 // Where the rest is not known, nothing is fast-forwarded: a velocity trigger ends each iteration at
-// an integrator step, which error control places anew each time (the seed's lengths differ by
-// ~5 ms at rest); and a run that is not at its fixed point (the seed's "low-kd200" scenario oscillates).
+// an integrator step, which error control places anew each time (the seed's iterations differ by
+// up to 9 ms at rest); and a run that is not at its fixed point (the seed's "low-kd200" scenario,
+// which oscillates).
 TEST(FastForward, NotWhereTheRestIsUnknown) {
   SimulationOptions velocity = timer(150.0);
   velocity.trigger.kind = UpdateTrigger::Kind::velocity;
