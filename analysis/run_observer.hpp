@@ -137,13 +137,18 @@ class RunObserver {
   long sample_ = 0;  ///< samples offered to the series so far
 };
 
+/// How close two times must be to count as one [s]: 1e-12 of the time compared (at least of 1 s).
+/// Relative to that time, not to the horizon: a 1e8-s horizon must not snap a step near t = 50 s
+/// to its target by 1e-4 s, nor make its first minute another simulation than a 60-s run's.
+inline double timeTolerance(double t) { return 1e-12 * std::max(1.0, std::abs(t)); }
+
 enum class StepAttempt { accepted, rejected, underflow };
 
 /// One attempted step towards target, clipped to land on it, in both simulators: dt carries the
 /// stepper's suggestion (kept unless the step was shortened to land on an event), t snaps to the
 /// target it reached; a rejected step shrinks dt, below 1e-14 t it is an underflow.
 inline StepAttempt attemptStep(AdaptiveStepper& stepper, const OdeSystem& system, State& x, double& t, double& dt,
-                               double target, double max_step, double time_eps, SimulationResult& result) {
+                               double target, double max_step, SimulationResult& result) {
   double step = std::min({dt, target - t, max_step});
   const bool clipped = step < dt;
   if (!stepper.tryStep(system, x, t, step)) {
@@ -153,7 +158,7 @@ inline StepAttempt attemptStep(AdaptiveStepper& stepper, const OdeSystem& system
   }
   ++result.steps;
   dt = clipped ? std::max(dt, step) : step;
-  if (std::abs(t - target) <= time_eps) t = target;
+  if (std::abs(t - target) <= timeTolerance(target)) t = target;
   return StepAttempt::accepted;
 }
 
@@ -169,6 +174,7 @@ inline bool budgetSpent(const SimulationOptions& options, double t, std::chrono:
     // Not a blow-up: the run is cut short and reported as such (neither converged nor diverged).
     result.stop_reason = "step budget reached at t = " + formatTime(t) + " s (" + std::to_string(options.max_steps) +
                          " steps; a stiff or very long run)";
+    result.budget_cut = true;
     return true;
   }
   // The clock is read every 256 attempted steps: ~1 ms on the slowest plants.
@@ -176,18 +182,31 @@ inline bool budgetSpent(const SimulationOptions& options, double t, std::chrono:
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() > options.max_seconds) {
     result.stop_reason = "time budget of " + formatTime(options.max_seconds) + " s reached at t = " + formatTime(t) +
                          " s (" + std::to_string(result.steps) + " steps)";
+    result.budget_cut = true;
     return true;
   }
   return false;
 }
 
+/// Ends a run at its fixed point (analysis/fixed_point.hpp): the rest recorded, and one observation
+/// at the horizon's end of the state, which stays as it is (the time series' last sample, the
+/// saturated time of the rest when a motor sits on its limit); t is then the horizon's end.
+inline void finishAtFixedPoint(const FastForward& rest, RunObserver& observer, const State& x, const double* demanded,
+                               const double* applied, double& t, const SimulationOptions& options,
+                               SimulationResult& result) {
+  result.fast_forward = rest;
+  t = options.duration;
+  observer.observe(t, x, demanded, applied);
+}
+
 /// The end of a run: its final state, and converged when the band held for a whole settle window
-/// up to the horizon (or up to an early stop that asked for exactly that).
+/// up to the horizon, up to an early stop that asked for exactly that, or up to where a step or
+/// time budget cut the run: what was simulated met the rule, and a budget is no evidence against
+/// it (stop_reason still says where the run was cut).
 inline void finishRun(const RunObserver& observer, const State& x, double t, const Eigen::VectorXd& q_desired,
                       double settle_window, bool settled_early, const SimulationOptions& options,
                       SimulationResult& result) {
   const int n = static_cast<int>(q_desired.size());
-  const double time_eps = 1e-12 * std::max(1.0, options.duration);
   result.final_time = t;
   result.final_q = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
   result.final_theta = Eigen::Map<const Eigen::VectorXd>(x.data() + n, n);
@@ -195,8 +214,8 @@ inline void finishRun(const RunObserver& observer, const State& x, double t, con
   result.torque_limited = options.torque_limit.size() == n &&
                           (result.peak_demanded_torque.array() > options.torque_limit.array() * (1.0 + 1e-12)).any();
   const double since = observer.settledSince();
-  if (!result.diverged && !std::isnan(since) && t - since >= settle_window - time_eps &&
-      (settled_early || t >= options.duration - time_eps)) {
+  if (!result.diverged && !std::isnan(since) && t - since >= settle_window - timeTolerance(t) &&
+      (settled_early || result.budget_cut || t >= options.duration - timeTolerance(options.duration))) {
     result.converged = true;
     result.convergence_time = since;
   }

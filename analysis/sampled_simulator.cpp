@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "analysis/fixed_point.hpp"
 #include "analysis/run_observer.hpp"
 
 namespace ejtune {
@@ -73,13 +74,12 @@ bool integrateInterval(AdaptiveStepper& stepper, const OdeSystem& system, State&
                        double& dt, double t_next, const double* demanded, const double* applied, RunObserver& observer,
                        std::chrono::steady_clock::time_point wall_start, bool& settled_early,
                        const SimulationOptions& options, SimulationResult& result) {
-  const double time_eps = 1e-12 * std::max(1.0, options.duration);
   const double window = settleWindow(options.trigger, true);
-  while (t < t_next - time_eps) {
+  while (t < t_next - timeTolerance(t_next)) {
     if (budgetSpent(options, t, wall_start, result)) return true;
     last_good = x;
     const double t_last_good = t;
-    const StepAttempt attempt = attemptStep(stepper, system, x, t, dt, t_next, options.max_step, time_eps, result);
+    const StepAttempt attempt = attemptStep(stepper, system, x, t, dt, t_next, options.max_step, result);
     if (attempt == StepAttempt::underflow) {
       observer.fail(t, "step size underflow");
       return true;
@@ -92,7 +92,7 @@ bool integrateInterval(AdaptiveStepper& stepper, const OdeSystem& system, State&
     }
     const double since = observer.settledSince();
     if (t > options.converge_by && std::isnan(since)) return result.cut_off = true;
-    if (options.stop_when_converged && !std::isnan(since) && t - since >= window - time_eps)
+    if (options.stop_when_converged && !std::isnan(since) && t - since >= window - timeTolerance(t))
       return settled_early = true;
   }
   return false;
@@ -119,12 +119,13 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
   const OdeSystem ode_system = [&](const State& s, State& ds, double) { plant.derivatives(s.data(), held->data(), ds.data()); };
   const auto stepper = makeStepper(options.integrator, options.absolute_tolerance, options.relative_tolerance);
   RunObserver observer(plant, q_desired, options, result);
+  std::optional<FixedPointWatch> watch = fixedPointWatch(plant, controller, q_desired, options);
 
   const auto wall_start = std::chrono::steady_clock::now();
-  const double time_eps = 1e-12 * std::max(1.0, options.duration);
+  const double end_eps = timeTolerance(options.duration);  // t within it of the horizon is at the horizon
   double t = 0.0, dt = std::min(1e-4, sampling.period());
   bool settled_early = false, stop = false;
-  for (long k = 0; !stop && t < options.duration - time_eps; ++k) {
+  for (long k = 0; !stop && t < options.duration - end_eps; ++k) {
     // The sample: read, compute, send; the motor gets what was sent d samples ago.
     encoders.read(x, q_read, theta_read);
     const Eigen::VectorXd& command = controller.step(t, theta_read, q_read);
@@ -138,6 +139,15 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
     line.push(k, command, controller.demanded());
     held = &line.applied();
     if (!observer.observe(t, x, line.demanded().data(), held->data())) break;
+    if (watch && controller.updated()) {  // updates come on the sample grid: by the clock
+      const Eigen::VectorXd& u = controller.learnedTorque();
+      const bool at_rest = watch->controllerAtRest(controller.velocity(), *held, command, u);
+      if (const auto rest = watch->update(t, x.data(), u, controller.learnedReference(), at_rest)) {
+        // The rest runs on the command just sent (the delay line holds it within resolution).
+        finishAtFixedPoint(*rest, observer, x, controller.demanded().data(), command.data(), t, options, result);
+        break;
+      }
+    }
 
     // The interval to the next sample, the torque held.
     const double t_next = std::min(options.duration, static_cast<double>(k + 1) / sampling.rate);
