@@ -153,6 +153,9 @@ target_compile_definitions(ejtune_model PRIVATE EJTUNE_URDF_PLUGIN_BUILD_PATH="$
 add_dependencies(ejtune_model ejtune_urdfdom)
 
 ejtune_layer(ejtune_analysis analysis)
+# Boost 1.74's uBLAS, which Odeint's rosenbrock4 works on, calls std::allocator::construct, gone
+# in C++20: the one file that holds it is C++17 (the standard's last flag wins; the ABI is the same).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/analysis/rosenbrock_stepper.cpp PROPERTIES COMPILE_OPTIONS -std=gnu++17)
 ejtune_link(ejtune_analysis ejtune_model Boost::boost NLopt::nlopt Threads::Threads)
 
 # The parallel-execution layer (STYLE.md: shared machinery below the layers that use it): the

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "analysis/dop853_tableau.hpp"
+#include "analysis/ode_jacobian.hpp"
 
 namespace ejtune {
 
@@ -81,16 +82,10 @@ void Dop853Stepper::restart(const OdeSystem& system, const OdeState& x, double t
   const int m = static_cast<int>(x.size());
   if (m == 0 || m > kMaxStabilityStates) return;
   // ∂f/∂x by forward differences, one column per state: m evaluations, once per restart.
-  OdeState shifted = x, f0(x.size()), f1(x.size());
+  OdeState f0(x.size());
   system(x, f0, t);
-  Eigen::MatrixXd jacobian(m, m);
-  for (int j = 0; j < m; ++j) {
-    const double delta = 1e-7 * std::max(1.0, std::abs(x[j]));
-    shifted[j] = x[j] + delta;
-    system(shifted, f1, t);
-    shifted[j] = x[j];
-    for (int i = 0; i < m; ++i) jacobian(i, j) = (f1[i] - f0[i]) / delta;
-  }
+  Eigen::MatrixXd jacobian;
+  odeJacobian(system, x, t, f0, jacobian, 1e-7);
   if (!jacobian.allFinite()) return;
   const double spectral_radius =
       Eigen::EigenSolver<Eigen::MatrixXd>(jacobian, false).eigenvalues().cwiseAbs().maxCoeff();

@@ -3,6 +3,7 @@
 #include <boost/numeric/odeint.hpp>
 
 #include "analysis/dop853_stepper.hpp"
+#include "analysis/rosenbrock_stepper.hpp"
 
 namespace ejtune {
 
@@ -36,18 +37,21 @@ const char* integratorName(Integrator integrator) {
   switch (integrator) {
     case Integrator::rkf78: return "rkf78";
     case Integrator::dop853: return "dop853";
+    case Integrator::rosenbrock4: return "rosenbrock4";
   }
   return "?";
 }
 
 std::optional<Integrator> parseIntegrator(const std::string& name) {
-  for (Integrator integrator : {Integrator::rkf78, Integrator::dop853})
+  for (Integrator integrator : {Integrator::rkf78, Integrator::dop853, Integrator::rosenbrock4})
     if (name == integratorName(integrator)) return integrator;
   return std::nullopt;
 }
 
 std::unique_ptr<AdaptiveStepper> makeStepper(Integrator integrator, double absolute_tolerance,
                                              double relative_tolerance) {
+  if (integrator == Integrator::rosenbrock4)
+    return std::make_unique<Rosenbrock4Stepper>(absolute_tolerance, relative_tolerance);
   if (integrator == Integrator::dop853)
     return std::make_unique<Dop853Stepper>(absolute_tolerance, relative_tolerance);
   return std::make_unique<Rkf78Stepper>(absolute_tolerance, relative_tolerance);

@@ -10,6 +10,9 @@
 //           limit that keeps the fastest mode of the linearised closed loop inside it: fewer
 //           evaluations where the elastic modes bound the step (bench/integrator_bench.cpp,
 //           README "simulate").
+//   rosenbrock4  Boost.Odeint's 4th-order Rosenbrock method, linearly implicit: its step is set
+//           by accuracy alone, however fast the fastest mode (analysis/rosenbrock_stepper.hpp).
+//           What a stiff run goes to (analysis/stiffness.hpp).
 // A stepper is made per run; restart() is called where the right-hand side jumps (an update).
 #pragma once
 
@@ -21,10 +24,12 @@
 
 namespace ejtune {
 
-enum class Integrator { rkf78, dop853 };
+enum class Integrator { rkf78, dop853, rosenbrock4 };
 
-/// "rkf78" / "dop853".
+/// "rkf78" / "dop853" / "rosenbrock4".
 const char* integratorName(Integrator integrator);
+/// "rkf78, dop853 or rosenbrock4": for messages.
+inline constexpr const char* kIntegratorNames = "rkf78, dop853 or rosenbrock4";
 /// The integrator with that name, if any.
 std::optional<Integrator> parseIntegrator(const std::string& name);
 
