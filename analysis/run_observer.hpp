@@ -188,6 +188,17 @@ inline bool budgetSpent(const SimulationOptions& options, double t, std::chrono:
   return false;
 }
 
+/// A stiff run that cannot finish within its step budget (analysis/stiffness.hpp), ended after
+/// its probe steps: said in stop_reason and counted as cut by its budget. Returns true when it
+/// ends here (a refusal pending and the probe spent).
+inline bool refuseRun(const std::string& refusal, SimulationResult& result) {
+  if (refusal.empty() || result.steps + result.rejected_steps < kRefusalProbeSteps) return false;
+  result.refused = true;
+  result.budget_cut = true;
+  result.stop_reason = "refused after " + std::to_string(result.steps) + " steps: " + refusal;
+  return true;
+}
+
 /// Ends a run at its fixed point (analysis/fixed_point.hpp): the rest recorded, and one observation
 /// at the horizon's end of the state, which stays as it is (the time series' last sample, the
 /// saturated time of the rest when a motor sits on its limit); t is then the horizon's end.

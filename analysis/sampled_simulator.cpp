@@ -1,5 +1,7 @@
 #include "analysis/sampled_simulator.hpp"
 
+#include "analysis/stiffness.hpp"
+
 #include <random>
 
 #include "analysis/fixed_point.hpp"
@@ -117,7 +119,8 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
   Eigen::VectorXd q_read(n), theta_read(n);
   const Eigen::VectorXd* held = nullptr;  // the torque on the motor in this interval
   const OdeSystem ode_system = [&](const State& s, State& ds, double) { plant.derivatives(s.data(), held->data(), ds.data()); };
-  const auto stepper = makeStepper(options.integrator, options.absolute_tolerance, options.relative_tolerance);
+  std::unique_ptr<AdaptiveStepper> stepper;  // chosen at the first sample, with the torque it holds
+  std::string refusal;                       // not "": refused once the probe steps are spent
   RunObserver observer(plant, q_desired, options, result);
   std::optional<FixedPointWatch> watch = fixedPointWatch(plant, controller, q_desired, options);
 
@@ -126,6 +129,7 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
   double t = 0.0, dt = std::min(1e-4, sampling.period());
   bool settled_early = false, stop = false;
   for (long k = 0; !stop && t < options.duration - end_eps; ++k) {
+    if (refuseRun(refusal, result)) break;
     // The sample: read, compute, send; the motor gets what was sent d samples ago.
     encoders.read(x, q_read, theta_read);
     const Eigen::VectorXd& command = controller.step(t, theta_read, q_read);
@@ -153,6 +157,13 @@ SimulationResult simulateSampled(const ElasticJointPlant& plant, IterativeContro
     const double t_next = std::min(options.duration, static_cast<double>(k + 1) / sampling.rate);
     // The step limit is measured again where the state jumps in the law (start, updates), as in
     // continuous time; at the other samples only the torque jumped.
+    if (k == 0) {
+      StepperChoice choice = chooseStepper(ode_system, x, t, options, plant);
+      result.integrator = integratorName(choice.integrator);
+      result.stiffness = std::move(choice.stiff);
+      refusal = std::move(choice.refusal);
+      stepper = makeStepper(choice.integrator, options.absolute_tolerance, options.relative_tolerance);
+    }
     if (k == 0 || controller.updated()) stepper->restart(ode_system, x, t);
     else stepper->resume(ode_system, x, t);
     stop = integrateInterval(*stepper, ode_system, x, last_good, t, dt, t_next, line.demanded().data(), held->data(),

@@ -86,6 +86,12 @@ nlohmann::json SimulationResult::toJson() const {
   j["limit_exceeded"] = limit_exceeded.empty() ? nlohmann::json()
                                                : nlohmann::json{{"limit", limit_exceeded}, {"time", *limit_exceeded_time}};
   j["steps"] = steps;
+  if (!integrator.empty()) j["integrator"] = integrator;
+  if (stiffness)
+    j["stiff"] = {{"spectral_radius", stiffness->spectral_radius},
+                  {"explicit_steps", stiffness->explicit_steps},
+                  {"cause", stiffness->cause()}};
+  if (refused) j["refused"] = true;
   return j;
 }
 
@@ -155,7 +161,11 @@ std::string SimulationResult::fullReport() const {
   if (fast_forward)
     s << fastForwardText(*fast_forward, updates.size(), final_time, updates.empty() ? 0.0 : updates.back().error);
   s << peaksReport();
-  s << "  integrator: " << steps << " steps, " << rejected_steps << " rejected\n";
+  s << "  integrator: " << (integrator.empty() ? "" : integrator + ", ") << steps << " steps, " << rejected_steps
+    << " rejected\n";
+  if (stiffness)
+    s << "  stiff: " << stiffness->cause() << "; an explicit stepper would need about "
+      << stiffness->explicit_steps << " steps\n";
   return s.str();
 }
 

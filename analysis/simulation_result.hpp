@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "analysis/stiffness.hpp"
 #include "controller/sampling.hpp"
 #include "model/actuator_limits.hpp"
 
@@ -82,6 +83,12 @@ struct SimulationResult {
   /// Every peak within its limit (true where there is no limit).
   bool withinLimits() const { return limit_exceeded.empty(); }
   long steps = 0, rejected_steps = 0;
+  std::string integrator;                   ///< the stepper that ran ("rkf78", "dop853", "rosenbrock4")
+  /// Set when the start's estimate found the run stiff: why, and what an explicit run would cost.
+  std::optional<StiffnessEstimate> stiffness;
+  /// Refused: the stiff run's explicit steps would pass the step budget; it ended after its probe
+  /// steps (stop_reason says why, budget_cut is set; analysis/stiffness.hpp).
+  bool refused = false;
   TimeSeries series;                        ///< filled when asked for
   /// With SimulationOptions::tail_window: the samples (t, ‖q − q_d‖∞) that can be the largest error
   /// over a window reaching to the end of the run, later ones smaller (a monotone queue).

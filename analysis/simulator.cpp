@@ -2,6 +2,7 @@
 
 #include "analysis/fixed_point.hpp"
 #include "analysis/run_observer.hpp"
+#include "analysis/run_plan.hpp"
 #include "analysis/sampled_simulator.hpp"
 
 #include <algorithm>
@@ -63,7 +64,6 @@ class ContinuousRun {
         x_(4 * n_ + nz_, 0.0),
         demanded_(n_),
         applied_(n_),
-        stepper_(makeStepper(options.integrator, options.absolute_tolerance, options.relative_tolerance)),
         observer_(plant, q_desired, options, result_),
         watch_(fixedPointWatch(plant, controller, q_desired, options)) {
     result_.controller = controller.name();
@@ -77,10 +77,17 @@ class ContinuousRun {
   ContinuousRun(const ContinuousRun&) = delete;
   ContinuousRun& operator=(const ContinuousRun&) = delete;
 
+  // What run() would integrate with (analysis/run_plan.hpp): the start, without the run.
+  StepperChoice plan() {
+    controller_.start(t_, x_.data());
+    control(t_, x_.data());
+    return chooseStepper(system_, x_, t_, options_, plant_);
+  }
+
   SimulationResult run() {
-    start();
-    while (t_ < options_.duration - end_eps_ && !result_.diverged)
-      if (!advance()) break;
+    if (start())
+      while (t_ < options_.duration - end_eps_ && !result_.diverged)
+        if (!advance()) break;
     finishRun(observer_, x_, t_, q_desired_, settleWindow(options_.trigger, learns_), settled_early_, options_,
               result_);
     return std::move(result_);
@@ -95,22 +102,35 @@ class ContinuousRun {
                              : demanded_[i];
   }
 
-  void start() {
+  // Returns false when the run must not start.
+  bool start() {
     wall_start_ = std::chrono::steady_clock::now();
     controller_.start(t_, x_.data());
     control(t_, x_.data());
     observer_.observe(t_, x_, demanded_.data(), applied_.data());
+    chooseIntegrator();
     stepper_->restart(system_, x_, t_);
     // A speed-limited ramp (SPEC §2) that lasts longer than its nominal S stretches its iteration
     // by as much, so the update never comes in the middle of the move.
     stretch_ = controller_.iterationStretch();
     next_timer_ = (learns_ && options_.trigger.hasTimer()) ? options_.trigger.period + stretch_ : kNever;
+    return true;
+  }
+
+  // The stepper the start's stiffness estimate leads to, and the refusal to come if it cannot
+  // finish within the step budget.
+  void chooseIntegrator() {
+    StepperChoice choice = chooseStepper(system_, x_, t_, options_, plant_);
+    result_.integrator = integratorName(choice.integrator);
+    result_.stiffness = std::move(choice.stiff);
+    refusal_ = std::move(choice.refusal);
+    stepper_ = makeStepper(choice.integrator, options_.absolute_tolerance, options_.relative_tolerance);
   }
 
   // One attempted step towards the next event (the horizon or the timer), and what it ends.
   // Returns false when the run ends here.
   bool advance() {
-    if (budgetSpent(options_, t_, wall_start_, result_)) return false;
+    if (refuseRun(refusal_, result_) || budgetSpent(options_, t_, wall_start_, result_)) return false;
     last_good_ = x_;
     const double t_last_good = t_;
     const double target = std::min(options_.duration, next_timer_);
@@ -193,9 +213,23 @@ class ContinuousRun {
   double t_ = 0.0, dt_ = 1e-4;
   double iteration_start_ = 0.0, stretch_ = 0.0, next_timer_ = kNever;
   bool settled_early_ = false;  // stop_when_converged ended the run
+  std::string refusal_;          // not "": the run is refused once its probe steps are spent
 };
 
 }  // namespace
+
+StepperChoice planRun(const ElasticJointPlant& plant, Controller& controller, const Eigen::VectorXd& x0,
+                      const Eigen::VectorXd& q_desired, const SimulationOptions& options) {
+  if (options.sampling.sampled() && dynamic_cast<IterativeController*>(&controller)) {
+    // The sampled run integrates the plant alone between samples; ∂f/∂x does not depend on the
+    // torque it holds (the plant is affine in u).
+    const Eigen::VectorXd held = Eigen::VectorXd::Zero(plant.dof());
+    const OdeSystem system = [&](const State& s, State& ds, double) { plant.derivatives(s.data(), held.data(), ds.data()); };
+    return chooseStepper(system, State(x0.data(), x0.data() + x0.size()), 0.0, options, plant);
+  }
+  ContinuousRun run(plant, controller, x0, q_desired, options);
+  return run.plan();
+}
 
 SimulationResult simulate(const ElasticJointPlant& plant, Controller& controller,
                           const Eigen::VectorXd& x0, const Eigen::VectorXd& q_desired,

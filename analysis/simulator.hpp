@@ -31,6 +31,10 @@ struct SimulationOptions {
   /// The stepper (analysis/integrator.hpp). rkf78 is right for every arm; dop853 reaches the same
   /// update errors with fewer evaluations where elastic modes bound the step (README "simulate").
   Integrator integrator = Integrator::rkf78;
+  /// A run the estimate at its start finds stiff (analysis/stiffness.hpp) goes to rosenbrock4,
+  /// said in SimulationResult::stiffness. false: integrator as given, and a stiff run whose
+  /// explicit steps would pass max_steps is refused up front (InputError naming --integrator).
+  bool choose_stiff_integrator = true;
   Eigen::VectorXd torque_limit; ///< |u_j| ≤ L_j when not empty (the motor saturates)
   /// Reported, not enforced (SPEC §2 "Actuator limits"): the run measures its peaks against them.
   Eigen::VectorXd speed_limit;          ///< |q̇_j| ≤ V_j [rad/s] when not empty

@@ -74,8 +74,9 @@ int run(const SimulateFlags& f) {
   if (!f.integrator.empty()) {
     const auto integrator = parseIntegrator(f.integrator);
     if (!integrator)
-      throw InputError("--integrator", 0, "--integrator", "must be rkf78 or dop853, not '" + f.integrator + "'");
+      throw InputError("--integrator", 0, "--integrator", std::string("must be ") + kIntegratorNames + ", not '" + f.integrator + "'");
     options.integrator = *integrator;
+    options.choose_stiff_integrator = false;  // the user's choice, refused up front when it cannot answer
   }
   // Budgets: a stiff or endless run ends as a reported result ("step budget reached at t = ..."), not a hang.
   options.max_seconds = positiveScalarFlag(f.max_seconds, "--max-seconds", kSimulateMaxSeconds);
@@ -97,6 +98,9 @@ int run(const SimulateFlags& f) {
   const auto started = std::chrono::steady_clock::now();
   endRunOnInterrupt("simulate", f.output, "before the horizon; nothing was written");
   const SimulationResult result = simulate(plant, *controller, plant.restingState(q0), qd, options);
+  // A stiff run that no stepper could finish within the step budget was refused after its first
+  // steps: bad input (exit 2, nothing written), naming the joint and parameter that make it stiff.
+  if (result.refused) throw InputError("--max-steps", 0, "--max-steps", result.stop_reason);
   // From here Ctrl-C is a request the figure rendering checks between figures: the files written
   // stay whole, and the run ends with exit 130 saying what is there.
   if (!out.empty()) (void)installInterruptFlag();
@@ -138,7 +142,8 @@ const Registrar registrar({30, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--rtol", flags->rtol, "integrator relative tolerance (default 1e-9)");
   sub->add_option("--atol", flags->atol, "integrator absolute tolerance (default 1e-9)");
   sub->add_option("--integrator", flags->integrator,
-                  "rkf78 (default) or dop853 (fewer evaluations on stiff arms, README \"simulate\")");
+                  "rkf78, dop853 (fewer evaluations where elastic modes bound the step) or rosenbrock4 (implicit, "
+                  "for stiff runs); default rkf78, rosenbrock4 where the run is stiff (docs/integrators.md)");
   sub->add_option("--max-steps", flags->max_steps, "integration step budget (default 2e7); the run ends there, said so");
   sub->add_option("--max-seconds", flags->max_seconds, "wall-clock budget [s] (default 120); the run ends there, said so");
   addProgressFlags(sub, flags->progress);

@@ -63,6 +63,8 @@ void bindSimulate(py::module_& m) {
       .def_property_readonly("final_error", [](const SimulationRun& r) { return r.result.final_error; })
       .def_property_readonly("peak_torque", [](const SimulationRun& r) { return r.result.peak_torque; })
       .def_property_readonly("stop_reason", [](const SimulationRun& r) { return r.result.stop_reason; })
+      .def_property_readonly("integrator", [](const SimulationRun& r) { return r.result.integrator; },
+                             "the stepper that ran: rkf78, dop853, or rosenbrock4 for a stiff run")
       .def("to_dict", [](const SimulationRun& r) { return toPython(r.result.toJson()); })
       .def("brief_report", [](const SimulationRun& r) { return r.result.briefReport(); })
       .def("full_report", [](const SimulationRun& r) { return r.result.fullReport(); })
@@ -96,8 +98,9 @@ void bindSimulate(py::module_& m) {
         o.sampling = arm.sampling;  // the arm's controller: block (SPEC §2); rate 0: continuous time
         if (const auto name = kw.text("integrator")) {
           const auto integrator = parseIntegrator(*name);
-          if (!integrator) kw.fail("integrator", "must be rkf78 or dop853, not '" + *name + "'");
+          if (!integrator) kw.fail("integrator", std::string("must be ") + kIntegratorNames + ", not '" + *name + "'");
           o.integrator = *integrator;
+          o.choose_stiff_integrator = false;  // the user's choice, refused up front when it cannot answer
         }
         o.max_seconds = kw.number("max_seconds", 120.0);
         if (const auto steps = kw.count("max_steps", 1)) o.max_steps = *steps;
@@ -131,6 +134,9 @@ void bindSimulate(py::module_& m) {
           with_cancel.cancel = cancel;
           return simulate(plant, *controller, plant.restingState(*q0), *qd, with_cancel);
         });
+        // A stiff run no stepper could finish within max_steps was refused: bad input, as on
+        // the command line (analysis/stiffness.hpp).
+        if (run.result.refused) throw InputError("max_steps", 0, "max_steps", run.result.stop_reason);
         if (out) {  // as `simulate --out`: the time series, the JSON and the figures
           std::filesystem::create_directories(*out);
           run.result.series.writeCsv(*out + "/timeseries.csv", *qd);

@@ -35,14 +35,15 @@ expect_json "endless run: stopped by the time budget" '"time budget of 1 s reach
 expect_json "endless run: not diverged" 'j["diverged"]' False
 grep -qF "time budget of 1 s reached at t =" "$WORK/stderr" || fail "endless run: no note on stderr"
 
-# One joint of stiffness 1e12 (ω = 1e6 rad/s): a stiff ODE that the step budget ends.
-sed 's/stiffness: \[14210, 29800, 13500\]/stiffness: [1e12, 29800, 13500]/' "$SEED" > "$WORK/stiff.yaml"
-grep -q 1e12 "$WORK/stiff.yaml" || fail "the stiff arm was not made"
-run "an arm with K = 1e12" 60 simulate "$WORK/stiff.yaml" "${GAINS[@]}" "${SCEN[@]}" --max-steps 20000 --json
+# One joint of stiffness 1e7 (the seed's 12-s run takes 32 000 rkf78 steps, ω ≈ 5e3 rad/s: not
+# stiff enough to be refused up front, tests/cli/stiff_runs.sh has those): the step budget ends it.
+sed 's/stiffness: \[14210, 29800, 13500\]/stiffness: [1e7, 1e7, 1e7]/' "$SEED" > "$WORK/stiff.yaml"
+grep -q 1e7 "$WORK/stiff.yaml" || fail "the stiff arm was not made"
+run "an arm with K = 1e7" 60 simulate "$WORK/stiff.yaml" "${GAINS[@]}" "${SCEN[@]}" --max-steps 20000 --json
 expect_json "stiff arm: step budget" '"step budget reached at t = " in j["stopped"]' True
 expect_json "stiff arm: 20000 steps taken" 'j["steps"]' 20000
 
-# K_D = 1e9 is stiff too (the motor's velocity loop): the default budgets end it or it diverges.
+# K_D = 1e9 is stiff too (the motor's velocity loop decays at K_D/B): rosenbrock4 steps over it.
 run "--kd 1e9" 200 simulate "$SEED" --kp 600,500,400 --kd 1e9 --beta 0.47 "${SCEN[@]}" --max-seconds 2 --json
 expect_json "--kd 1e9 is a result" 'j["diverged"] or j["converged"] or "stopped" in j or j["final"]["time"] > 0' True
 

@@ -90,3 +90,18 @@ def test_endless_horizon_is_fast_forwarded(ejtune, seed_arm):
     assert f["from"] < 60.0 and endless.update_count == 33333333 == len(endless.updates) + f["updates"]
     assert endless.final_time == 1e8 and len(endless.t) < len(truth.t) + 2
     assert "fast_forward" not in truth.to_dict() and truth.update_count == len(truth.updates) == 19
+
+
+def test_a_stiff_damped_run_goes_to_rosenbrock4_and_an_explicit_one_is_refused(ejtune, seed_arm):
+    # K_D = 1e9 on rotors of B = 1 kg m²: a motor mode decaying at K_D/B = 1e9 /s (issue 25), which
+    # an explicit stepper would need 12 s × 1e9 /s / 5.0 = 2.4e9 steps for (rkf78's real-axis interval).
+    stiff = dict(kp=200, kd=1e9, beta=0.3, q0=[0, 0, 0], qd=[0.3, 0.2, 0.1], duration=12.0)
+    run = ejtune.simulate(seed_arm, **stiff)
+    assert run.integrator == "rosenbrock4"
+    d = run.to_dict()
+    assert abs(d["stiff"]["spectral_radius"] / 1e9 - 1) < 1e-3
+    assert "motor" in d["stiff"]["cause"] and d["integrator"] == "rosenbrock4"
+    with pytest.raises(ejtune.InputError) as caught:
+        ejtune.simulate(seed_arm, **stiff, integrator="rkf78")
+    assert caught.value.field == "max_steps" and "2.4e+09 steps" in str(caught.value)
+    assert ejtune.simulate(seed_arm, **HIGH).integrator == "rkf78"  # the seed itself is not stiff
