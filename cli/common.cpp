@@ -111,9 +111,7 @@ Arm loadArm(const ArmFlags& flags) {
     for (int i = 0; i < K.size(); ++i)
       if (!(K[i] > 0.0)) throw InputError("--stiffness", 0, "--stiffness", "every stiffness must be positive");
       else if (K[i] > kLargestStiffness)
-        throw InputError("--stiffness", 0, "--stiffness",
-                         "at most 1e9 Nm/rad: stiffer than any gear, the joint is rigid, and its elastic mode would "
-                         "need more integration steps than any budget");
+        throw InputError("--stiffness", 0, "--stiffness", kTooStiff);
     arm = arm.withStiffness(K);
   }
   return arm;

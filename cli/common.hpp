@@ -58,9 +58,6 @@ void addProgressFlags(CLI::App* sub, ProgressFlags& flags);
 /// always printed it (the calls are serialized, so lines from worker threads never interleave).
 ProgressLine stderrLines();
 
-/// The stiffest joint accepted from --stiffness [Nm/rad] (real gears: 1e3..1e7).
-inline constexpr double kLargestStiffness = 1e9;
-
 struct ArmFlags {
   std::string path;       ///< ARM, positional
   std::string stiffness;  ///< --stiffness K1,K2,...

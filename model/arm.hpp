@@ -28,6 +28,15 @@ struct JointDrives {
 };
 
 /// Box of joint positions [lower_i, upper_i]; absent means the whole torus.
+/// The stiffest joint accepted, from an arm file or --stiffness [Nm/rad]. Real gears and shafts
+/// are 1e3–1e7; beyond 1e9 the joint is rigid for any purpose, its deflection under a 100-Nm load
+/// (1e-7 rad and less) is lost in the rounding of q and θ near 1 rad, and its elastic mode needs
+/// more explicit integration steps than any budget (analysis/stiffness.hpp).
+inline constexpr double kLargestStiffness = 1e9;
+inline constexpr const char* kTooStiff =
+    "at most 1e9 Nm/rad: stiffer than any gear, the joint is rigid, and its elastic mode would need more "
+    "integration steps than any budget";
+
 struct JointLimits {
   Eigen::VectorXd lower;
   Eigen::VectorXd upper;

@@ -10,6 +10,8 @@
 
 #include "model/input_error.hpp"
 #include "model/input_file.hpp"
+#include "model/mass_matrix_check.hpp"
+#include "model/text_format.hpp"
 #include "model/sampling_rules.hpp"
 #include "model/urdf_chain.hpp"
 #include "model/yaml_document.hpp"
@@ -49,6 +51,15 @@ PlanarLink readLink(const Reader& r, const YAML::Node& node, int index) {
   return link;
 }
 
+// Why a link found by degenerateLink() cannot be simulated.
+std::string degenerateText(const DegenerateLink& bad) {
+  const std::string j = std::to_string(bad.joint + 1);
+  return "is degenerate: with the links beyond it free, joint " + j + " moves an inertia of " +
+         formatNumber(bad.pivot, 3) + " kg m² against the mass matrix's largest entry " + formatNumber(bad.scale, 3) +
+         " kg m² (q = " + vectorText(bad.q) + "): M(q) is singular to working precision, and no acceleration "
+         "can be computed. A link needs a length, or an inertia about its joint axis, that is not negligible";
+}
+
 void readJoints(const Reader& r, const YAML::Node& joints, int n, Arm& arm) {
   r.requireMap(joints, "joints");
   r.rejectUnknownKeys(joints, "joints.",
@@ -60,6 +71,9 @@ void readJoints(const Reader& r, const YAML::Node& joints, int n, Arm& arm) {
   if (!joints["stiffness"]) r.fail(joints, "joints.stiffness", "is required");
   if (!joints["rotor_inertia"]) r.fail(joints, "joints.rotor_inertia", "is required");
   d.stiffness = r.vector(joints["stiffness"], "joints.stiffness", n, Sign::positive);
+  for (int i = 0; i < n; ++i)
+    if (d.stiffness[i] > kLargestStiffness)
+      r.fail(joints["stiffness"][i], "joints.stiffness[" + std::to_string(i) + "]", kTooStiff);
   d.rotor_inertia = r.vector(joints["rotor_inertia"], "joints.rotor_inertia", n, Sign::positive);
   if (joints["damping"]) d.damping = r.vector(joints["damping"], "joints.damping", n, Sign::nonnegative);
   if (joints["link_friction"])
@@ -125,6 +139,9 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
     const int n = static_cast<int>(arm.links.size());
     readJoints(r, root["joints"], n, arm);
     rebuildPlanarModel(arm);
+    if (const auto bad = degenerateLink(*arm.rigid, arm.limits ? &*arm.limits : nullptr))
+      r.fail(links[bad->joint], "links[" + std::to_string(bad->joint) + "]",
+             "link " + std::to_string(bad->joint + 1) + " " + degenerateText(*bad));
   } else {
     if (root["links"]) r.fail(root["links"], "links", "a urdf arm takes its links from the URDF");
     if (!root["urdf"]) throw InputError(path, root.Mark().line + 1, "urdf", "is required for kind: urdf (missing from the mapping that starts here)");
@@ -165,6 +182,10 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       }
       arm.limits = box;
     }
+    if (const auto bad = degenerateLink(*arm.rigid, arm.limits ? &*arm.limits : nullptr))
+      r.fail(root["urdf"], "urdf",
+             "the link moved by joint '" + chain.joint_names[bad->joint] + "' of " + arm.urdf_file + " " +
+                 degenerateText(*bad));
   }
   if (root["controller"]) arm.sampling = readSamplingBlock(root["controller"], path);
   if (root["uncertainty"]) arm.uncertainty = readUncertainty(root["uncertainty"], path, arm.kind == ArmKind::planar);

@@ -83,6 +83,11 @@ std::vector<BadCase> badCases() {
       {"zero rotor inertia", edit(9, "  rotor_inertia: [0, 1]"), 9, "joints.rotor_inertia[0]"},
       {"negative rotor inertia", edit(9, "  rotor_inertia: [1, -0.5]"), 9, "joints.rotor_inertia[1]"},
       {"zero reduction", append("  reduction: [100, 0]"), 10, "joints.reduction[1]"},
+      // Stiffer than any gear (model/arm.hpp kLargestStiffness), and degenerate geometry: a link so
+      // short that, with no inertia of its own, joint 2 moves nothing (M(q) singular).
+      {"stiffness past 1e9", edit(8, "  stiffness: [100, 1e12]"), 8, "joints.stiffness[1]"},
+      {"link of 1e-300 m", edit(6, "  - {length: 1e-300, mass: 7.5}"), 6, "links[1]"},
+      {"link of 5e-324 m", edit(6, "  - {length: 5e-324, mass: 7.5}"), 6, "links[1]"},
       // Negative where only ≥ 0 makes sense.
       {"negative damping", append("  damping: [0, -1]"), 10, "joints.damping[1]"},
       {"negative link friction", append("  link_friction: [-1, 0]"), 10, "joints.link_friction[0]"},
@@ -304,6 +309,55 @@ TEST(ArmFile, TooManyLinks) {
     EXPECT_EQ(e.field(), "links");
     EXPECT_EQ(e.line(), 2);
   }
+}
+
+}  // namespace
+}  // namespace ejtune
+
+namespace ejtune {
+namespace {
+
+// Degenerate geometry at load (model/mass_matrix_check.hpp). For two planar links the tip pivot is
+// M₂₂ = m₂ (l₂²/12 + a₂²) (uniform link 2, centre of mass a₂ from its joint): with l₂ = 1,
+// a₂ = 0.5 it is m₂/3, against M₁₁ ≥ 10/3 + 1/4 from link 1 — a ratio below 64 ε at m₂ = 1e-14
+// (rejected) and 1e3 times above it at m₂ = 1e-11 (a light link, accepted: stiff, not singular).
+TEST(ArmFile, APivotBelowWorkingPrecisionIsRefusedAndALightLinkIsNot) {
+  auto withSecondMass = [](const std::string& mass) { return edit(6, "  - {length: 1.0, mass: " + mass + "}"); };
+  EXPECT_NO_THROW(parseArmYaml(withSecondMass("1e-11"), kPath));
+  try {
+    parseArmYaml(withSecondMass("1e-14"), kPath);
+    ADD_FAILURE() << "a link of 1e-14 kg accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 6);
+    EXPECT_EQ(e.field(), "links[1]");
+    EXPECT_NE(std::string(e.what()).find("link 2 is degenerate"), std::string::npos) << e.what();
+  }
+  // A link of no length that has an inertia of its own about its joint is a flywheel: fine.
+  EXPECT_NO_THROW(parseArmYaml(edit(6, "  - {length: 1e-300, mass: 7.5, inertia: 0.1}"), kPath));
+}
+
+// A URDF whose only link is a point mass on its joint axis: nothing for the joint to move.
+TEST(ArmFile, AUrdfLinkWithNoInertiaAboutItsAxisIsRefusedNamingTheJoint) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ejtune-degenerate-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "point.urdf") << R"(<robot name="point">
+  <link name="base"/>
+  <link name="tip"><inertial><origin xyz="0 0 0"/><mass value="1"/>
+    <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+  <joint name="spin" type="revolute"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+</robot>
+)";
+  std::ofstream(dir / "arm.yaml") << "kind: urdf\nurdf: point.urdf\njoints:\n  stiffness: [100]\n  rotor_inertia: [1]\n";
+  try {
+    loadArmFile((dir / "arm.yaml").string());
+    ADD_FAILURE() << "a link with no inertia about its axis accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.field(), "urdf");
+    EXPECT_NE(std::string(e.what()).find("joint 'spin'"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

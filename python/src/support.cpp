@@ -124,6 +124,7 @@ Arm adjustedArm(const Arm& arm, Keywords& kw) {
   if (const auto K = kw.vector("stiffness", arm.dof())) {
     for (int i = 0; i < K->size(); ++i)
       if (!((*K)[i] > 0.0)) kw.fail("stiffness", "every stiffness must be positive");
+      else if ((*K)[i] > kLargestStiffness) kw.fail("stiffness", kTooStiff);
     out = out.withStiffness(*K);
   }
   Uncertainty& u = out.uncertainty;
