@@ -24,6 +24,7 @@
 #include "reports/region_journal.hpp"
 #include "reports/region_output.hpp"
 #include "reports/region_alpha.hpp"
+#include "reports/region_cost.hpp"
 #include "parallel/task_executor.hpp"
 #include "parallel/thread_pool.hpp"
 
@@ -40,7 +41,7 @@ struct RegionFlags {
   SamplingFlags sampling;
   UncertaintyFlags uncertainty;
   GainFlags gains;
-  std::string q0, qd, duration, tol, model = "reduced";
+  std::string q0, qd, duration, tol, model = "reduced", max_steps;
   LimitFlags limits;
   std::string x, y, alpha;
   int resolution = 40, coarse = 9, threads = 0;
@@ -212,6 +213,12 @@ int run(const RegionFlags& f) {
   options.threads = static_cast<int>(
       clampThreads(f.threads > 0 ? static_cast<unsigned>(f.threads) : threadsPerRank(), "--threads", stderrLines()));
   options.simulated = !f.no_simulation;
+  if (!f.max_steps.empty()) {
+    const double steps = parseScalarFlag(f.max_steps, "--max-steps");
+    if (!(steps >= 1) || steps > 1e12) throw InputError("--max-steps", 0, "--max-steps", "must be in [1, 1e12]");
+    options.max_steps = static_cast<long>(steps);
+  }
+  checkRegionCost(base, options);  // a stiff arm's region is refused before α and the first run
 
   std::vector<ChosenPoint> points;
   if (auto bx = baseValue(base, options.x), by = baseValue(base, options.y); bx && by)
@@ -408,6 +415,8 @@ const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--alpha", flags->alpha, "α for the conditions (an upper bound); default: computed");
   sub->add_option("--resolution", flags->resolution, "resolve boundaries as finely as an R×R grid (default 40)");
   sub->add_option("--coarse", flags->coarse, "first sampling round: a C×C lattice (default 9)");
+  sub->add_option("--max-steps", flags->max_steps,
+                  "integration budget of the first round's runs, checked up front where the arm is stiff (default 2e7)");
   sub->add_option("--threads", flags->threads, "points evaluated in parallel (default: the cores)");
   sub->add_option("--point", flags->points, "X,Y: also show the time response there (repeatable)");
   sub->add_option("--resume", flags->resume, "continue the interrupted run whose journal is in DIR");

@@ -16,6 +16,8 @@ std::optional<OptionProblem> RegionOptions::problem() const {
                          "at most " + std::to_string(static_cast<int>(std::sqrt(double(kMaxRegionPoints)))) +
                              ": the first round evaluates C × C points, and a stage evaluates at most " +
                              std::to_string(kMaxRegionPoints) + " (the refinement puts the rest on the boundaries)"};
+  if (!(max_steps >= 1) || max_steps > 1'000'000'000'000L)
+    return OptionProblem{"max_steps", "max-steps", "must be in [1, 1e12]"};
   if (threads < 1) return OptionProblem{"threads", "threads", "must be positive"};
   return std::nullopt;
 }

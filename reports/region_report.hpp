@@ -52,6 +52,9 @@ struct RegionOptions {
   std::function<TheoryVerdict(const RegionSetting&)> theory;
   std::function<StaticVerdict(const RegionSetting&)> static_map;
   bool simulated = true;
+  /// Integration budget of the first round's runs, checked before the first one where the arm is
+  /// stiff (reports/region_cost.hpp): the steps of one simulate run by default.
+  long max_steps = 20'000'000;
   /// Points of an earlier, interrupted run with the same settings: reused, not recomputed.
   std::vector<RegionSample> resumed;
   /// Called (serialized) with every newly finished point, e.g. to journal it.

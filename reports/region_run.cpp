@@ -5,6 +5,7 @@
 #include <mutex>
 #include <set>
 
+#include "reports/region_cost.hpp"
 #include "reports/region_report.hpp"
 
 namespace ejtune {
@@ -133,6 +134,7 @@ TaskCodec<RegionSample> regionSampleCodec() {
 
 RegionResult runRegion(const RegionBase& base, const RegionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  checkRegionCost(base, options);
   RegionResult result;
   result.x = options.x;
   result.y = options.y;

@@ -7,6 +7,7 @@
 #include "model/json_text.hpp"
 #include "model/output_file.hpp"
 #include "reports/region_alpha.hpp"
+#include "reports/region_cost.hpp"
 #include "reports/region_horizon.hpp"
 #include "reports/region_output.hpp"
 #include "reports/region_report.hpp"
@@ -65,6 +66,7 @@ void bindRegion(py::module_& m) {
         o.on_note = stderrLines();  // region= has no progress=: notes on stderr, as the command line says them
         kw.raise(o.problem());
         o.simulated = !kw.flag("no_simulation", false);
+        o.max_steps = static_cast<long>(kw.count("max_steps", 1).value_or(o.max_steps));
         UpdateTrigger longest = base.set.trigger;
         for (const RegionAxis* a : {&o.x, &o.y})
           if (a->name == RegionAxisName::period) longest.period = std::max(longest.period, a->hi);
@@ -76,6 +78,7 @@ void bindRegion(py::module_& m) {
         const auto out = kw.text("out");
         kw.finish();
         const ElasticJointPlant check_model(base.arm, base.model);  // the complete model needs a planar arm
+        checkRegionCost(base, o);  // a stiff arm's region is refused before α and the first run
 
         return runInterruptible([&](const std::atomic<bool>* cancel) {
           const ConditionAlpha alpha = given_alpha ? givenAlpha(*given_alpha) : regionAlpha(base.arm, cancel);

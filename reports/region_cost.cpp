@@ -1,0 +1,67 @@
+#include "reports/region_cost.hpp"
+
+#include <cstdio>
+
+#include "analysis/run_plan.hpp"
+#include "controller/iterative_controller.hpp"
+#include "model/input_error.hpp"
+
+namespace ejtune {
+
+namespace {
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2g", value);
+  return text;
+}
+
+struct CornerCost {
+  double steps = 0.0;  // least explicit steps of the dearest plant's run there (0: not stiff)
+  std::string cause;
+};
+
+// The dearest stiff run at one setting, over the plants it is simulated on.
+CornerCost cornerCost(const RegionBase& base, const RegionSetting& setting) {
+  CornerCost cost;
+  for (const Arm& arm : pointPlants(base, setting)) {
+    const ElasticJointPlant plant(arm, base.model);
+    IterativeController controller = setting.set.controller(base.q_desired);
+    SimulationOptions options = base.simulation;
+    options.trigger = setting.set.trigger;
+    options.sampling = setting.sampling;
+    const StepperChoice choice = planRun(plant, controller, plant.restingState(base.q_initial), base.q_desired, options);
+    // A stiff run on rosenbrock4 costs what its motion needs: only the explicit ones count.
+    if (choice.stiff && choice.integrator != Integrator::rosenbrock4 && choice.stiff->explicit_steps > cost.steps)
+      cost = {choice.stiff->explicit_steps, choice.stiff->cause()};
+  }
+  return cost;
+}
+
+}  // namespace
+
+void checkRegionCost(const RegionBase& base, const RegionOptions& options) {
+  if (!options.simulated) return;
+  CornerCost dearest;
+  std::string where;
+  double sum = 0.0;  // the corners' mean stands for the plane's
+  for (double x : {options.x.lo, options.x.hi})
+    for (double y : {options.y.lo, options.y.hi}) {
+      const CornerCost cost = cornerCost(base, applyAxes(base, options.x, x, options.y, y));
+      sum += cost.steps;
+      if (cost.steps > dearest.steps) {
+        dearest = cost;
+        where = options.x.key() + " = " + number(x) + ", " + options.y.key() + " = " + number(y);
+      }
+    }
+  const double points = static_cast<double>(coarseLattice(options.resolution, options.coarse).size());
+  const double total = sum / 4.0 * points;
+  if (total <= static_cast<double>(options.max_steps)) return;
+  throw InputError("--max-steps", 0, "--max-steps",
+                   "the region's first " + number(points) + " points alone would need about " + number(total) +
+                       " integration steps, past the budget of " + number(static_cast<double>(options.max_steps)) +
+                       ": its runs are stiff (at " + where + ", " + number(dearest.steps) + " steps a run; " +
+                       dearest.cause + "). Lower the stiffness or its axis, shorten --duration, or raise --max-steps");
+}
+
+}  // namespace ejtune
