@@ -22,8 +22,11 @@ std::optional<OptionProblem> CheckOptions::problem() const {
   if (!(conditions.reduction > 0.0 && conditions.reduction < 1.0))
     return OptionProblem{"conditions.reduction", "reduction", "must be between 0 and 1"};
   if (global.samples < 1) return OptionProblem{"global.samples", "samples", "must be a whole number ≥ 1"};
-  // alpha_options are not checked here: check shares --samples with the global gain (up to 1e9),
-  // and computeAlpha takes what it is given.
+  // As α's sampling (alpha_options.cpp): 1e9 samples took 2 000 s, for a gain that the polished
+  // best of 1e8 (200 s) already gives. alpha_options share --samples and the same bound.
+  constexpr long kMostGlobalSamples = 100'000'000;
+  if (global.samples > kMostGlobalSamples)
+    return OptionProblem{"global.samples", "samples", "must be at most 1e+08"};
   return std::nullopt;
 }
 

@@ -129,6 +129,7 @@ expect_bad "tune --random 100000" "--random" "at most 100" -- tune "$SEED" --ran
 expect_bad "tune --holdout 100000" "--holdout" "at most 1000" -- tune "$SEED" --holdout 100000
 expect_bad "verify --random 100000" "--random" "at most 1000" -- verify "$SEED" "${GAINS[@]}" --random 100000
 expect_bad "alpha --samples 1e9" "--samples" "at most 1e+08" -- alpha "$SEED" --samples 1e9 --max-seconds 1e9
+expect_bad "check --samples 1e9" "--samples" "at most 1e+08" -- check "$SEED" "${GAINS[@]}" --qd=pi/4,0,pi/2 --samples 1e9
 expect_bad "usage error: unknown flag" "--no-such-flag" -- simulate "$SEED" "${GAINS[@]}" "${RUN[@]}" --no-such-flag
 
 # --- Bounded parsing (issue 25), each within 10 s: a self-referencing alias hung simulate and
