@@ -29,9 +29,26 @@ std::pair<int, std::string> shapeProblem(const XmlShape& shape) {
   return {0, ""};
 }
 
+// "byte 0xff at column 7 (a byte that is never in UTF-8)" for the first ill-formed byte of `text`.
+std::string utf8Message(const Utf8Problem& p) {
+  static const char* hex = "0123456789abcdef";
+  return "line " + std::to_string(p.line) + ": not UTF-8 text: byte 0x" + hex[p.byte >> 4] + hex[p.byte & 15] +
+         " at column " + std::to_string(p.column) + " (" + p.why + ")";
+}
+
 }  // namespace
 
 UrdfDocument parseUrdf(const std::string& text) {
+  // Malformed UTF-8 first: TinyXML 2.6.2 overreads its buffer on it (findBadUtf8 in
+  // model/xml_shape.hpp, found by urdf_fuzzer). Linear in the text, as the shape below.
+  if (const Utf8Problem bad = findBadUtf8(text); bad.found) {
+    UrdfDocument doc;
+    doc.valid = false;
+    doc.xml_error = true;
+    doc.error_line = bad.line;
+    doc.messages = utf8Message(bad);
+    return doc;
+  }
   // Refused before the XML reader under urdfdom sees them (model/xml_shape.hpp): it recurses
   // into the nesting and is quadratic in an element's attributes. A real robot's URDF nests about
   // 5 deep (robot > link > visual > geometry > mesh), has at most a few thousand elements and 6

@@ -12,6 +12,8 @@
 #include <iterator>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "model/expression.hpp"
 #include "model/input_error.hpp"
@@ -127,6 +129,59 @@ TEST(XmlShape, CountsTheMostAttributesOnOneElementAndItsLine) {
   const auto start = std::chrono::steady_clock::now();
   EXPECT_EQ(measureXml(wide + ">\n</robot>\n", 100).max_attributes, 100000);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+}
+
+// TinyXML 2.6.2 (under urdfdom) reads past its buffer on malformed UTF-8 (urdf_fuzzer): a URDF's
+// first ill-formed byte is found before, with its line and column.
+TEST(Utf8Check, FindsTheFirstIllFormedSequenceWithItsLineAndColumn) {
+  struct Case {
+    std::string text;
+    std::size_t offset;  // of the first ill-formed byte, by hand
+    int line, column;
+  };
+  const std::vector<Case> cases = {
+      {"<a>\n  \xff\n", 6, 2, 3},
+      {"\xc0\xaf", 0, 1, 1},                   // overlong '/'
+      {"\xc1\xbf", 0, 1, 1},                   // overlong U+007F
+      {"x\xe0\x9f\xbf", 1, 1, 2},              // overlong U+07FF
+      {"\xf0\x8f\xbf\xbf", 0, 1, 1},           // overlong U+FFFF
+      {"\n\n\xed\xa0\x80", 2, 3, 1},           // U+D800, a surrogate
+      {"\xf4\x90\x80\x80", 0, 1, 1},           // U+110000
+      {"\xf5\x80\x80\x80", 0, 1, 1},
+      {"\xc3\xa9\x80", 2, 1, 3},               // é, then a stray continuation byte
+      {"ok \xe2\x89\xa4\n\xe2\x89", 7, 2, 1},  // ≤, then cut short by the end of the text
+      {"\xe2 \n", 0, 1, 1},                    // cut short by a space
+      {"\xf0\x9f\x98", 0, 1, 1},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.offset);
+    const Utf8Problem p = findBadUtf8(c.text);
+    ASSERT_TRUE(p.found);
+    EXPECT_EQ(p.offset, c.offset);
+    EXPECT_EQ(p.line, c.line);
+    EXPECT_EQ(p.column, c.column);
+    EXPECT_EQ(p.byte, static_cast<unsigned char>(c.text[c.offset]));
+    EXPECT_STRNE(p.why, "");
+  }
+  EXPECT_STREQ(findBadUtf8("\xc0\xaf").why, "a byte that is never in UTF-8");
+  EXPECT_STREQ(findBadUtf8("\xe0\x80\xaf").why, "an overlong form");
+  EXPECT_STREQ(findBadUtf8("\xed\xbf\xbf").why, "a surrogate");
+  EXPECT_STREQ(findBadUtf8("ab\xe2\x89").why, "a sequence cut short by the end of the file");
+}
+
+TEST(Utf8Check, AcceptsWellFormedTextInTimeLinearInItsSize) {
+  // ≤ ° é, the first and last code points of each length, and the byte-order mark.
+  EXPECT_FALSE(findBadUtf8("\xef\xbb\xbf<!-- \xe2\x89\xa4 \xc2\xb0 \xc3\xa9 -->\n\x7f \xc2\x80 \xdf\xbf \xe0\xa0\x80 "
+                           "\xed\x9f\xbf \xee\x80\x80 \xef\xbf\xbf \xf0\x90\x80\x80 \xf4\x8f\xbf\xbf")
+                   .found);
+  EXPECT_FALSE(findBadUtf8("").found);
+  std::string big;
+  for (int k = 0; k < 1000000; ++k) big += "\xc3\xa9\xe2\x89\xa4\n";
+  const auto start = std::chrono::steady_clock::now();
+  const Utf8Problem p = findBadUtf8(big + "\xff");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+  EXPECT_EQ(p.line, 1000001);
+  EXPECT_EQ(p.offset, big.size());
 }
 
 TEST(ExpressionDepth, NestingUpToTheLimitEvaluatesBeyondItIsAnError) {
