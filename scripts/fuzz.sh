@@ -33,10 +33,11 @@ for t in "${targets[@]}"; do
       seeds=("$root/tests/fuzz/arms")
       dict="$root/tests/fuzz/arm_file.dict" ;;
     urdf_fuzzer)
-      # A directory of seeds (a file given to libFuzzer is run once, not fuzzed): the two URDFs.
+      # A directory of seeds (a file given to libFuzzer is run once, not fuzzed): the URDFs of
+      # tests/fuzz/urdf/ (the seed arm, and past findings replayed on every run) and the iiwa.
       seeds=("$build/seeds-urdf")
       mkdir -p "${seeds[0]}"
-      cp "$root/tests/fuzz/urdf/seed-3r.urdf" "$root/arms/lbr_iiwa7.urdf" "${seeds[0]}/"
+      cp "$root"/tests/fuzz/urdf/*.urdf "$root/arms/lbr_iiwa7.urdf" "${seeds[0]}/"
       dict="$root/tests/fuzz/urdf.dict" ;;
     expression_fuzzer)
       # One seed file per line of expressions.txt.

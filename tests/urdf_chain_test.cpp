@@ -6,7 +6,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 #include <unistd.h>
 
 #include "model/arm_file.hpp"
@@ -317,6 +321,136 @@ TEST(UrdfChain, TheCommandLineExitsTwoOnABadUrdf) {
   message << in.rdbuf();
   EXPECT_NE(message.str().find("slide.yaml"), std::string::npos) << message.str();
   EXPECT_NE(message.str().find("bad_joint"), std::string::npos) << message.str();
+}
+
+// An oracle for well-formed UTF-8 independent of findBadUtf8 (model/xml_shape.hpp): decode a
+// sequence's bits without checking, encode the code point again, and require the same bytes (that
+// excludes stray, overlong and cut-short sequences) and no surrogate or code point past U+10FFFF.
+std::string encodeUtf8(char32_t c) {
+  std::string s;
+  const auto put = [&](unsigned v) { s += static_cast<char>(v); };
+  if (c < 0x80) put(c);
+  else if (c < 0x800) put(0xC0 | c >> 6), put(0x80 | (c & 0x3F));
+  else if (c < 0x10000) put(0xE0 | c >> 12), put(0x80 | (c >> 6 & 0x3F)), put(0x80 | (c & 0x3F));
+  else put(0xF0 | c >> 18), put(0x80 | (c >> 12 & 0x3F)), put(0x80 | (c >> 6 & 0x3F)), put(0x80 | (c & 0x3F));
+  return s;
+}
+
+// The offset of the first byte of the first ill-formed sequence in `text` (npos: none).
+std::size_t firstIllFormedUtf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    const std::size_t length = b >= 0xF0 ? 4 : b >= 0xE0 ? 3 : 2;  // wrong guesses fail the round trip
+    if (i + length > text.size()) return i;
+    char32_t c = b & (0x7F >> length);
+    for (std::size_t k = 1; k < length; ++k) c = c << 6 | (static_cast<unsigned char>(text[i + k]) & 0x3F);
+    if (encodeUtf8(c) != text.substr(i, length) || (c >= 0xD800 && c <= 0xDFFF) || c > 0x10FFFF) return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
+std::string readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The line and column (1-based, in bytes) of `offset` in `text`, counted here.
+std::pair<int, int> lineAndColumn(const std::string& text, std::size_t offset) {
+  const auto begin = text.begin(), at = text.begin() + static_cast<std::ptrdiff_t>(offset);
+  const int line = 1 + static_cast<int>(std::count(begin, at, '\n'));
+  const std::size_t newline = text.rfind('\n', offset == 0 ? 0 : offset - 1);
+  const std::size_t line_start = newline == std::string::npos || newline >= offset ? 0 : newline + 1;
+  return {line, static_cast<int>(offset - line_start) + 1};
+}
+
+// `text` as a URDF must be refused with an InputError on the line of its first ill-formed byte.
+void expectNotUtf8(const std::string& text, const std::string& path, const std::string& byte) {
+  const std::size_t bad = firstIllFormedUtf8(text);
+  ASSERT_NE(bad, std::string::npos) << "the test's text is well-formed";
+  const auto [line, column] = lineAndColumn(text, bad);
+  try {
+    loadUrdfChain(path, 9.81, {}, "utf8.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.where(), path);
+    EXPECT_EQ(e.line(), line) << what;
+    EXPECT_EQ(e.field(), "xml") << what;
+    EXPECT_NE(what.find("not UTF-8 text: byte " + byte + " at column " + std::to_string(column) + " ("),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("utf8.yaml"), std::string::npos) << what;
+  }
+}
+
+// urdf_fuzzer found a heap-buffer-overflow in TinyXML 2.6.2 on this file (malformed UTF-8, and
+// the text ends inside a sequence: "\xe2 "): it is refused before TinyXML reads it.
+TEST(UrdfChain, TheTinyXmlUtf8CrashInputIsAnInputErrorOnTheLineOfItsFirstBadByte) {
+  const std::string path = std::string(EJTUNE_SOURCE_DIR) + "/tests/fuzz/urdf/crash-tinyxml-utf8.urdf";
+  const std::string text = readBytes(path);
+  ASSERT_EQ(text.size(), 2441u);
+  ASSERT_EQ(text.substr(text.size() - 2), "\xe2 ");
+  expectNotUtf8(text, path, "0xdd");  // in type="\xddcontinuous", the first ill-formed byte
+}
+
+TEST(UrdfChain, MalformedUtf8IsAnInputErrorOnTheLineOfTheFirstBadByte) {
+  const std::string seed = readBytes(kArms + "seed-3r.urdf");
+  const std::size_t robot = seed.find("<robot");
+  ASSERT_NE(robot, std::string::npos);
+  const auto inserted = [&](const std::string& bytes) {
+    return seed.substr(0, robot) + "<!-- a comment " + bytes + " -->\n" + seed.substr(robot);
+  };
+  struct Case {
+    std::string name, text, byte;
+  };
+  const std::vector<Case> cases = {
+      {"cut short at the end of the file", seed + "<!-- \xe2\x89", "0xe2"},
+      {"0xff", inserted("\xff"), "0xff"},
+      {"overlong '/'", inserted("\xc0\xaf"), "0xc0"},
+      {"overlong in three bytes", inserted("\xe0\x80\xaf"), "0xe0"},
+      {"a surrogate", inserted("\xed\xa0\x80"), "0xed"},
+      {"past U+10FFFF", inserted("\xf4\x90\x80\x80"), "0xf4"},
+      {"a stray continuation byte", inserted("\x80"), "0x80"},
+      {"a lead byte before a space", inserted("\xc3 "), "0xc3"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    expectNotUtf8(c.text, writeTemp("utf8.urdf", c.text), c.byte);
+  }
+}
+
+TEST(UrdfChain, WellFormedMultiByteUtf8IsStillAccepted) {
+  const std::string seed = readBytes(kArms + "seed-3r.urdf");
+  const std::size_t robot = seed.find("<robot");
+  ASSERT_NE(robot, std::string::npos);
+  // ≤ ° é, the largest code points of 2, 3 and 4 bytes, and the byte-order mark.
+  const std::string text = "\xef\xbb\xbf" + seed.substr(0, robot) +
+                           "<!-- q \xe2\x89\xa4 90\xc2\xb0, caf\xc3\xa9; \xdf\xbf \xef\xbf\xbd \xf4\x8f\xbf\xbf -->\n" +
+                           seed.substr(robot);
+  ASSERT_EQ(firstIllFormedUtf8(text), std::string::npos);
+  const UrdfChainInfo chain = loadUrdfChain(writeTemp("utf8-ok.urdf", text), 9.81, {}, "utf8-ok.yaml");
+  EXPECT_EQ(chain.model->dof(), 3);
+}
+
+TEST(UrdfChain, TheCommandLineExitsTwoOnAUrdfThatIsNotUtf8) {
+  const std::string seed = readBytes(kArms + "seed-3r.urdf");
+  writeTemp("latin1.urdf", seed + "<!-- caf\xe9 -->\n");
+  const std::string arm = writeTemp("latin1.yaml",
+                                    "kind: urdf\nurdf: latin1.urdf\njoints:\n  stiffness: [1, 1, 1]\n  rotor_inertia: [1, 1, 1]\n");
+  const std::string err = writeTemp("latin1.err", "");
+  const std::string command = std::string(EJTUNE_BINARY) + " simulate " + arm +
+                              " --kp 1 --kd 1 --beta 0.3 --q0 0 --qd 0 --json > /dev/null 2> " + err;
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string message = readBytes(err);
+  EXPECT_NE(message.find("latin1.urdf"), std::string::npos) << message;
+  EXPECT_NE(message.find("not UTF-8 text: byte 0xe9"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -1,0 +1,42 @@
+<?xml version="1.0"?>
+<!-- The seed report's planar arm (SPEC Â§1) written as a spatial chain, to check the URDF path
+     against the closed-form planar model: 3 uniform links of 1 m and 10, 7.5, 5 kg.
+     The planar model's vertical plane (x <?xml version="1.0"?>
+<!-- The seed report's planar arm (SPEC Â§1) written as a spatial chain, to check the URDF path
+     against the closed-form planar model: 3 uniform links of 1 m and 10, 7.5, 5 kg.
+     The planar model's vertical plane (x horizontal, y up, gravity along âˆ’y) is the URDF's x-z
+     plane (gravity along âˆ’z of the root link). q_i turns from +x towards +z, a right-handed
+     rotation about âˆ’y, hence axis 0 âˆ’1 0. The planar model only sees iyy (the inertia about
+     the joint axes), m lÂ²/12 about the centre of mass; ixx, izz are those of a thin rod (izz
+     equals iyy, ixx  rpy="small and positive). Joints are continuous: the planar domain is the torus.
+     A massless tool frame on a fixed joint checks that fixed joints merge into their parent. -->
+<robot name="seed_3r">
+  <link name="base"/>
+  <joint name="joint_1" type="Ýcontinuous">
+    <parent link="base"/><child link="link_1"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+  </joint>
+  <link name="link_1">
+    <inertial><origin xyz="0.5 0 0" rpy="0 0 0"/><mass value="10"/>
+      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.8333333333333334" iyz="0" izz="0.8333333333333334"/></inertial>
+  </link>
+  <joint name="joint_2" type="continuous">
+    <parent link="link_1"/><child link="link_2"/>
+    <origin xyz="1 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+  </joint>
+  <link name="link_2">
+    <inertial><origin xyz="0.5 0 0" rpy="0 0 0"/><massv alue="7.5"/>
+      <inertia ixx="0.00075" ixy="0" ixz="0" iyy="0.625horizontal, y up, gravit" iyz="0" izz="0.625"/></inertial>
+  </link>
+  <joint name="joint_3" type="continuous">
+    <parent link="link_2"/><child link="lilk_3"/>
+    <origin xyz="1 0 0" rpy="0 0 0"/><axis xyz="0 -1 0"/>
+  </joint>
+  <link name="link_3">
+    <inertial><origin xyz="0.5 0 0" rpy="0 0 0"/><mass value="5"/>
+      <inertia ixx="0.0005" ixy="0" ixz="0" iyy="0.4166666666666667" iyz="0" izz="0.4166666666666667"/></inertial>
+  </link>
+  <joint name="tool_joint" type="fixed">
+    <parent link="link_3"/><child link="toÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿÿol"/>
+  y along âˆ’y) is the URDF'@s x-z
+     plane (gravity along â 
