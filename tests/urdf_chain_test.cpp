@@ -265,6 +265,54 @@ TEST(UrdfChain, ErrorsNameTheLineAndTheFieldOfTheElementAtFault) {
   }
 }
 
+// The checks before urdfdom (a tree, finite numbers, the lines) read the <robot> element urdfdom
+// reads, the first <robot> at the top, also when other markup comes first: urdf_fuzzer found a
+// mangled prolog that made them read another element, and a self-parented link reached urdfdom
+// (which leaks its links).
+TEST(UrdfChain, ChecksBeforeUrdfdomReadTheRobotElementWhereverItIs) {
+  struct Case {
+    std::string urdf, element, field, message;
+  };
+  const std::string head = "<?xml version=\"1.0\"?>\n<note>before the robot</note>\n<robot name=\"r\">\n  <link name=\"a\"/>\n";
+  const std::vector<Case> cases = {
+      {head + "  <joint name=\"j\" type=\"fixed\">\n    <parent link=\"a\"/>\n    <child link=\"a\"/>\n  </joint>\n</robot>\n",
+       "<joint name=\"j\"", "joint[j]", "both its parent and its child"},
+      {head + "  <joint name=\"j\" type=\"continuous\">\n    <parent link=\"a\"/>\n    <child link=\"b\"/>\n  </joint>\n"
+              "  <link name=\"b\">\n    <inertial><mass value=\"2\"/>\n"
+              "      <inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"NaN\" iyz=\"0\" izz=\"1\"/></inertial>\n  </link>\n</robot>\n",
+       "<inertia ixx", "link[b].inertial.inertia.iyy", "iyy"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.field);
+    const std::string path = writeTemp("robot-second.urdf", c.urdf);
+    try {
+      loadUrdfChain(path, 9.81, {}, "robot-second.yaml");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), path);
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      EXPECT_EQ(e.line(), lineOf(c.urdf, c.element)) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+    }
+  }
+  // urdf_fuzzer's input: "<?xml versilink_2\"/>..." puts a <child> element before <robot>, whose
+  // joint_2 has link_2 as its parent and its child.
+  const std::string path = std::string(EJTUNE_SOURCE_DIR) + "/tests/fuzz/urdf/leak-urdfdom-robot-not-first.urdf";
+  std::ifstream in(path, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  ASSERT_EQ(text.compare(0, 19, "<?xml versilink_2\"/"), 0);
+  try {
+    loadUrdfChain(path, 9.81, {}, "fuzz.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), path);
+    EXPECT_EQ(e.field(), "joint[joint_2]") << e.what();
+    EXPECT_EQ(e.line(), lineOf(text, "<joint name=\"joint_2\"")) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the link 'link_2' is both its parent and its child"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(UrdfChain, NonRevoluteJointsAreInputErrorsNamingTheJoint) {
   for (const std::string type : {"prismatic", "floating", "planar"}) {
     SCOPED_TRACE(type);

@@ -207,8 +207,12 @@ bool readLines(const std::string& text, UrdfDocument& doc, XmlLines& lines) {
                    (doc.error_line > 0 ? "" : " (TinyXML gives no line for this one)");
     return false;
   }
-  const TiXmlElement* robot = xml.RootElement();
-  if (!robot) return true;
+  // The element urdfdom builds the model from: the first <robot> at the top (FirstChildElement),
+  // not the document's first element (RootElement). They differ when a mangled prolog or other
+  // markup comes before <robot>; then the tree check ran on the wrong element and a self-parented
+  // link reached urdfdom, which leaks its links (urdf_fuzzer).
+  const TiXmlElement* robot = xml.FirstChildElement("robot");
+  if (!robot) return true;  // urdfdom says so
   lines.robot = robot->Row();
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
