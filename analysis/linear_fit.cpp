@@ -38,9 +38,14 @@ LinearFit fitLinear(const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
   fit.sigma = fit.dof > 0 ? std::sqrt(fit.residual.squaredNorm() / fit.dof) : 0.0;
   const Eigen::MatrixXd root = scale.cwiseInverse().asDiagonal() * V * inverse.asDiagonal();
   fit.covariance = fit.sigma * fit.sigma * root * root.transpose();
-  // Identifiable: e_i ⟂ null space, i.e. the row of the null-space basis at i vanishes.
+  // Identifiable: e_i ⟂ null space, i.e. the row of the null-space basis at i vanishes. At full
+  // rank there is no null space and no row is taken: the basis is then an empty matrix whose data
+  // pointer is null, and null.row(i) for i > 0 offsets that null pointer (undefined behaviour,
+  // which clang's UBSan reports: rest_log_fuzzer stopped on its first seed log).
   const Eigen::MatrixXd null = svd.matrixV().rightCols(p - fit.rank);
-  for (long i = 0; i < p; ++i) fit.identifiable.push_back(X.col(i).squaredNorm() > 0.0 && null.row(i).norm() < 1e-6);
+  const bool full_rank = fit.rank == p;
+  for (long i = 0; i < p; ++i)
+    fit.identifiable.push_back(X.col(i).squaredNorm() > 0.0 && (full_rank || null.row(i).norm() < 1e-6));
   return fit;
 }
 

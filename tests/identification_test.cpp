@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "analysis/identification.hpp"
 #include "analysis/linear_fit.hpp"
@@ -58,6 +59,23 @@ TEST(LinearFit, NamesWhatTheNullSpaceHides) {
   EXPECT_FALSE(fit.identifiable[1]);
   EXPECT_FALSE(fit.identifiable[2]);
   EXPECT_TRUE(std::isinf(fit.conditionNumber()));
+}
+
+// At full rank there is no null space (an empty basis, never indexed: rest_log_fuzzer's UBSan
+// found null.row(i) offsetting its null data pointer); at rank 0 everything is in it.
+TEST(LinearFit, FullRankHasNoNullSpaceAndRankZeroIdentifiesNothing) {
+  Eigen::MatrixXd X(3, 3);
+  X << 1, 0, 0, 1, 2, 0, 1, 0, 3;
+  const LinearFit full = fitLinear(X, Eigen::Vector3d(1, 3, 7));
+  EXPECT_EQ(full.rank, 3);
+  EXPECT_EQ(full.identifiable, std::vector<bool>({true, true, true}));
+  EXPECT_NEAR(full.estimate[0], 1.0, 1e-12);
+  EXPECT_NEAR(full.estimate[1], 1.0, 1e-12);
+  EXPECT_NEAR(full.estimate[2], 2.0, 1e-12);
+  const LinearFit none = fitLinear(Eigen::MatrixXd::Zero(3, 2), Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(none.rank, 0);
+  EXPECT_EQ(none.identifiable, std::vector<bool>({false, false}));
+  EXPECT_EQ(none.estimate, Eigen::Vector2d::Zero());
 }
 
 TEST(LinearFit, StudentQuantilesFromTheTables) {
