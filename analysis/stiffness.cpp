@@ -1,7 +1,6 @@
 #include "analysis/stiffness.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 #include <Eigen/Eigenvalues>
 
@@ -9,16 +8,14 @@
 #include "analysis/ode_jacobian.hpp"
 #include "analysis/simulator.hpp"
 #include "model/elastic_plant.hpp"
+#include "model/text_format.hpp"
 
 namespace ejtune {
 
 namespace {
 
-std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2g", value);
-  return text;
-}
+// Two significant digits: an estimate's precision.
+std::string number(double value) { return formatNumber(value, 2); }
 
 std::string modeKind(const StiffnessEstimate& e) {
   const double rate = std::abs(e.fastest);

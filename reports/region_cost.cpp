@@ -1,20 +1,19 @@
 #include "reports/region_cost.hpp"
 
-#include <cstdio>
+#include "reports/region_verdicts.hpp"
+
 
 #include "analysis/run_plan.hpp"
 #include "controller/iterative_controller.hpp"
 #include "model/input_error.hpp"
+#include "model/text_format.hpp"
 
 namespace ejtune {
 
 namespace {
 
-std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2g", value);
-  return text;
-}
+// Two significant digits: an estimate's precision.
+std::string number(double value) { return formatNumber(value, 2); }
 
 struct CornerCost {
   double steps = 0.0;  // least explicit steps of the dearest plant's run there (0: not stiff)
@@ -27,10 +26,8 @@ CornerCost cornerCost(const RegionBase& base, const RegionSetting& setting) {
   for (const Arm& arm : pointPlants(base, setting)) {
     const ElasticJointPlant plant(arm, base.model);
     IterativeController controller = setting.set.controller(base.q_desired);
-    SimulationOptions options = base.simulation;
-    options.trigger = setting.set.trigger;
-    options.sampling = setting.sampling;
-    const StepperChoice choice = planRun(plant, controller, plant.restingState(base.q_initial), base.q_desired, options);
+    const StepperChoice choice = planRun(plant, controller, plant.restingState(base.q_initial), base.q_desired,
+                                         pointSimulation(base, setting));
     // A stiff run on rosenbrock4 costs what its motion needs: only the explicit ones count.
     if (choice.stiff && choice.integrator != Integrator::rosenbrock4 && choice.stiff->explicit_steps > cost.steps)
       cost = {choice.stiff->explicit_steps, choice.stiff->cause()};

@@ -35,6 +35,13 @@ double simulatedMargin(const SimulationResult& run, const Eigen::VectorXd& q_des
   return std::min(margin, -kSmallest);
 }
 
+SimulationOptions pointSimulation(const RegionBase& base, const RegionSetting& setting) {
+  SimulationOptions options = base.simulation;
+  options.trigger = setting.set.trigger;
+  options.sampling = setting.sampling;
+  return options;
+}
+
 std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const RegionSetting& setting,
                                                  const std::atomic<bool>* cancel) {
   const auto start = std::chrono::steady_clock::now();
@@ -44,9 +51,7 @@ std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const R
   for (const Arm& arm : pointPlants(base, setting)) {
     const ElasticJointPlant plant(arm, base.model);
     IterativeController controller = setting.set.controller(base.q_desired);
-    SimulationOptions options = base.simulation;
-    options.trigger = setting.set.trigger;
-    options.sampling = setting.sampling;
+    SimulationOptions options = pointSimulation(base, setting);
     options.tail_window = settleWindow(options.trigger, true);  // the tail error, without the series
     options.cancel = cancel;
     const SimulationResult run = simulate(plant, controller, plant.restingState(base.q_initial), base.q_desired, options);

@@ -50,6 +50,9 @@ TheoryVerdict theoryVerdict(const RegionSetting& setting, double alpha);
 /// ρ_local of the infinite-dwell map at q_d for this setting.
 StaticVerdict staticVerdict(const RegionBase& base, const RegionSetting& setting);
 
+/// The simulation options of a point: the base's, with the point's trigger and digital controller.
+SimulationOptions pointSimulation(const RegionBase& base, const RegionSetting& setting);
+
 /// The full simulation of the iterative scheme from the base's q_0 at rest to q_d. Returns
 /// nullopt when `cancel` stopped it (an unfinished run is not a verdict).
 std::optional<SimulatedVerdict> simulatedVerdict(const RegionBase& base, const RegionSetting& setting,
