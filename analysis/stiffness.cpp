@@ -41,7 +41,7 @@ std::string StiffnessEstimate::cause() const {
   if (!damped())
     return where + ", set by its stiffness K_" + j + " against the inertia it moves (" + k + ", " + b +
            "); a light or short link beyond it makes it faster";
-  if (motor) return where + ", set by the damping on its rotor (" + b + "): the PD's K_D/β, motor friction";
+  if (motor) return where + ", set by the damping on its rotor (" + b + "): the PD's K_D, motor friction";
   return where + ", set by the damping on a light link: joint damping D_" + j + ", link friction";
 }
 

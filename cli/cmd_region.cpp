@@ -416,7 +416,7 @@ const Registrar registrar({80, [](CLI::App& app) -> std::function<int()> {
   sub->add_option("--resolution", flags->resolution, "resolve boundaries as finely as an R×R grid (default 40)");
   sub->add_option("--coarse", flags->coarse, "first sampling round: a C×C lattice (default 9)");
   sub->add_option("--max-steps", flags->max_steps,
-                  "integration budget of the first round's runs, checked up front where the arm is stiff (default 2e7)");
+                  "integration budget of the region's runs, estimated up front where the arm is stiff or sampled fast (default 2e7)");
   sub->add_option("--threads", flags->threads, "points evaluated in parallel (default: the cores)");
   sub->add_option("--point", flags->points, "X,Y: also show the time response there (repeatable)");
   sub->add_option("--resume", flags->resume, "continue the interrupted run whose journal is in DIR");

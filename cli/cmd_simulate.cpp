@@ -22,7 +22,7 @@ namespace {
 
 /// The wall-clock budget of one `simulate` run [s]: the seed runs take ~10 ms, a 240-s horizon on
 /// the iiwa well under a second; two minutes only ends what would otherwise look like a hang.
-constexpr double kSimulateMaxSeconds = 120.0;
+constexpr double kSimulateMaxSeconds = 60.0;  // issue 25: no run past a minute unless asked
 
 struct SimulateFlags {
   ArmFlags arm;
@@ -145,7 +145,7 @@ const Registrar registrar({30, [](CLI::App& app) -> std::function<int()> {
                   "rkf78, dop853 (fewer evaluations where elastic modes bound the step) or rosenbrock4 (implicit, "
                   "for stiff runs); default rkf78, rosenbrock4 where the run is stiff (docs/integrators.md)");
   sub->add_option("--max-steps", flags->max_steps, "integration step budget (default 2e7); the run ends there, said so");
-  sub->add_option("--max-seconds", flags->max_seconds, "wall-clock budget [s] (default 120); the run ends there, said so");
+  sub->add_option("--max-seconds", flags->max_seconds, "wall-clock budget [s] (default 60); the run ends there, said so");
   addProgressFlags(sub, flags->progress);
   addOutputFlags(sub, flags->output);
   return [flags] { return run(*flags); };

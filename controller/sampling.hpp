@@ -31,7 +31,11 @@ struct Sampling {
 /// (5N + dN)³: at d = 20 on 7 joints a 175 × 175 matrix (~10 ms, 0.5 s for tune's 52 rest
 /// points a candidate); at the 1000 this was, a 7035 × 7035 one, minutes per candidate.
 inline constexpr int kMaxDelay = 20;
-/// The highest rate accepted [Hz]: beyond 1 MHz a robot's loop is continuous for every purpose.
-inline constexpr double kMaxRate = 1e6;
+/// The rates accepted [Hz] (issue 25: 1 MHz made a 12-s run take 36 s, 1e-9 Hz held the first
+/// torque for the whole run). Beyond 100 kHz, 250 times the iiwa's fastest elastic mode (380 Hz),
+/// a robot's loop is continuous for every purpose, and every sample costs at least one integration
+/// step; below 1 Hz the torque is held for longer than any move takes: a hold, not a controller.
+inline constexpr double kMinRate = 1.0;
+inline constexpr double kMaxRate = 1e5;
 
 }  // namespace ejtune

@@ -12,8 +12,9 @@ namespace ejtune {
 
 std::optional<OptionProblem> samplingProblem(const Sampling& s) {
   if (!s.sampled()) return std::nullopt;
-  if (!(s.rate <= kMaxRate))
-    return OptionProblem{"rate", "control-rate", "must be in (0, 1e6] Hz (0 or --continuous: the continuous law)"};
+  if (!(s.rate >= kMinRate && s.rate <= kMaxRate))
+    return OptionProblem{"rate", "control-rate",
+                         "must be in [1, 1e5] Hz (0 or --continuous: the continuous law)"};
   if (s.delay < 0 || s.delay > kMaxDelay)
     return OptionProblem{"delay", "delay", "must be a whole number of samples in [0, " + std::to_string(kMaxDelay) + "]"};
   // Above the Nyquist frequency a first-order low-pass filters nothing the loop can see.

@@ -95,7 +95,7 @@ RegionAxis parseRegionAxis(const std::string& text, const std::string& flag) {
       if (const std::string problem = toleranceProblem(r); !problem.empty())
         throw InputError(flag, 0, flag, "stiffness_tolerance: " + problem);
   } else if (axis.name == RegionAxisName::control_rate) {
-    if (!(axis.lo > 0.0) || axis.hi > kMaxRate) throw InputError(flag, 0, flag, "control_rate must be in (0, 1e6] Hz");
+    if (!(axis.lo >= kMinRate) || axis.hi > kMaxRate) throw InputError(flag, 0, flag, "control_rate must be in [1, 1e5] Hz");
   } else if (axis.name == RegionAxisName::delay) {
     if (axis.lo < 0.0 || axis.hi > kMaxDelay)
       throw InputError(flag, 0, flag, "delay must be in [0, " + std::to_string(kMaxDelay) + "] samples");

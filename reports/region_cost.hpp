@@ -10,7 +10,7 @@
 
 namespace ejtune {
 
-/// Throws InputError naming --max-steps when the first round's stiff runs would pass
+/// Throws InputError naming --max-steps when the region's stiff runs would pass
 /// options.max_steps; nothing for an arm whose runs are not stiff (their cost is their motion's).
 void checkRegionCost(const RegionBase& base, const RegionOptions& options);
 

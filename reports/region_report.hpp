@@ -52,7 +52,7 @@ struct RegionOptions {
   std::function<TheoryVerdict(const RegionSetting&)> theory;
   std::function<StaticVerdict(const RegionSetting&)> static_map;
   bool simulated = true;
-  /// Integration budget of the first round's runs, checked before the first one where the arm is
+  /// Integration budget of the region's runs, estimated before the first one where the arm is
   /// stiff (reports/region_cost.hpp): the steps of one simulate run by default.
   long max_steps = 20'000'000;
   /// Points of an earlier, interrupted run with the same settings: reused, not recomputed.

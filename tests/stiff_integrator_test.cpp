@@ -138,7 +138,7 @@ TEST(StiffRuns, AnExplicitRunPastItsBudgetIsRefusedUpFrontNamingTheJoint) {
   EXPECT_LT(r.final_time, 0.01);
   EXPECT_FALSE(r.converged);
   EXPECT_NE(r.stop_reason.find("joint 1's motor"), std::string::npos) << r.stop_reason;
-  EXPECT_NE(r.stop_reason.find("K_D/β"), std::string::npos) << r.stop_reason;
+  EXPECT_NE(r.stop_reason.find("the PD's K_D,"), std::string::npos) << r.stop_reason;
 }
 
 // Absurd gains blow up in their first steps: that is their result, not a refusal.

@@ -102,7 +102,7 @@ void bindSimulate(py::module_& m) {
           o.integrator = *integrator;
           o.choose_stiff_integrator = false;  // the user's choice, refused up front when it cannot answer
         }
-        o.max_seconds = kw.number("max_seconds", 120.0);
+        o.max_seconds = kw.number("max_seconds", 60.0);  // as the command line's
         if (const auto steps = kw.count("max_steps", 1)) o.max_steps = *steps;
         o.record_series = kw.flag("series", true);  // t, q, theta, u (False: a long run's memory)
         o.fast_forward = kw.flag("fast_forward", true);  // False: integrate a run at its fixed point to the end

@@ -39,6 +39,10 @@ expect2 "--noise-seed"   "$ejtune" simulate "$seed" "${run[@]}" --control-rate 1
 expect2 "--control-rate" "$ejtune" region "$seed" --x kp_scale:0.5:2 --y kd_scale:0.5:2 --kp 200 --kd 150 --beta 0.3 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --control-rate 5e6 --out "$work/o"
 expect2 "a delay axis" "$ejtune" region "$seed" --x control_rate:100:1000 --y delay:0:3 --kp 200 --kd 150 --beta 0.3 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2 --out "$work/o"
 expect2 "control_rate" "$ejtune" region "$seed" --x control_rate:0:1000 --y beta:0.1:0.3 --kp 200 --kd 150 --beta 0.3 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2
+# Rates in [1, 1e5] Hz (controller/sampling.hpp): 1 MHz took 36 s for 12 s, 1e-9 Hz held one torque.
+expect2 "--control-rate.*\\[1, 1e5\\] Hz" "$ejtune" simulate "$seed" "${run[@]}" --control-rate 1e6
+expect2 "--control-rate.*\\[1, 1e5\\] Hz" "$ejtune" verify "$seed" --kp 200 --kd 150 --beta 0.3 --random 2 --control-rate 1e-9
+expect2 "control_rate must be in \\[1, 1e5\\]" "$ejtune" region "$seed" --x control_rate:0.5:1000 --y beta:0.1:0.3 --kp 200 --kd 150 --beta 0.3 --q0=-pi/2,0,0 --qd=pi/4,0,pi/2
 printf 'kp: 200\nkd: 150\nbeta: 0.3\ncontroller: {rate: 1000, delay: -1}\n' > "$work/gains.yaml"
 expect2 "gains.yaml:4.*controller.delay" "$ejtune" simulate "$seed" --gains "$work/gains.yaml" --q0=0,0,0 --qd=0.1,0,0 --duration 1
 # A good block runs sampled, and the JSON says so.

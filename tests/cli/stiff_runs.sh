@@ -49,10 +49,15 @@ for cmd in check region; do
   timeout $LIMIT "$EJTUNE" "${args[@]}" > "$WORK/stdout" 2> "$WORK/stderr" || fail "$cmd --kd 1e9: exit $?: $(head -3 "$WORK/stderr")"
 done
 
-# --- A region at K = 1e9: each 30-s run needs ≥ 8.7e5 explicit steps (an elastic mode at 1.1e4 Hz);
-# the first 81 points would take minutes, and the region is refused before α and the first run.
-expect_bad "region --stiffness=1e9" "the region's first 81 points alone" "elastic mode" "K_3 = 1e+09 Nm/rad" -- \
+# --- A region at K = 1e9: each 30-s run needs ≥ 8.8e5 explicit steps (an elastic mode at 1.1e4 Hz);
+# its 4 × 81 points would take many minutes, and it is refused before α and the first run; so is
+# a small one (25 points), and one whose controller samples at 1e5 Hz (3e6 steps a 30-s run).
+expect_bad "region --stiffness=1e9" "the region's 324 points (its first 81" "elastic mode" "K_3 = 1e+09 Nm/rad" -- \
   region "$SEED" --stiffness=1e9,1e9,1e9 "${GAINS[@]}" "${MOVE[@]}" --period 3 --x kp_scale:0.5:2 --y kd_scale:0.5:2
+expect_bad "small region at K = 1e9" "the region's 25 points" -- region "$SEED" --stiffness=1e9,1e9,1e9 "${GAINS[@]}" \
+  "${MOVE[@]}" --period 3 --x kp_scale:0.5:2 --y kd_scale:0.5:2 --coarse 3 --resolution 5
+expect_bad "region at 1e5 Hz" "1e+05-Hz controller" -- region "$SEED" "${GAINS[@]}" "${MOVE[@]}" --period 3 \
+  --x kp_scale:0.5:2 --y kd_scale:0.5:2 --control-rate 1e5
 # The same region with the budget raised past its estimate is accepted (here only the estimate is
 # checked: --no-simulation runs none of it).
 timeout $LIMIT "$EJTUNE" region "$SEED" --stiffness=1e9,1e9,1e9 "${GAINS[@]}" "${MOVE[@]}" --period 3 \
