@@ -1,22 +1,19 @@
 // Rewriting an arm file's stiffness and uncertainty (model/arm_rewrite.hpp).
 #include "model/arm_rewrite.hpp"
 
-#include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
 #include "model/input_file.hpp"
+#include "model/text_format.hpp"
 #include "model/yaml_document.hpp"
 
 namespace ejtune {
 namespace {
 
-// Ten significant digits: far beyond what an identified value is known to, short enough to read.
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
+// Ten significant digits: far beyond what an identified value is known to, short enough to read
+// (every value written is finite: the file is read back as an arm file before it is written).
+std::string number(double x) { return formatNumber(x, 10); }
 
 YAML::Node flowSequence(const Eigen::VectorXd& v) {
   YAML::Node node(YAML::NodeType::Sequence);
