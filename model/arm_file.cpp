@@ -60,6 +60,19 @@ std::string degenerateText(const DegenerateLink& bad) {
          "can be computed. A link needs a length, or an inertia about its joint axis, that is not negligible";
 }
 
+// Degenerate geometry (model/mass_matrix_check.hpp), named where the file gives it: a planar
+// arm's links[i] at its line, a URDF arm's joint at the arm file's urdf: line.
+void rejectDegenerateGeometry(const Reader& r, const YAML::Node& root, const Arm& arm) {
+  const auto bad = degenerateLink(*arm.rigid, arm.limits ? &*arm.limits : nullptr);
+  if (!bad) return;
+  if (arm.kind == ArmKind::planar)
+    r.fail(root["links"][bad->joint], "links[" + std::to_string(bad->joint) + "]",
+           "link " + std::to_string(bad->joint + 1) + " " + degenerateText(*bad));
+  r.fail(root["urdf"], "urdf",
+         "the link moved by joint '" + arm.urdf_joints[bad->joint].name + "' of " + arm.urdf_file + " " +
+             degenerateText(*bad));
+}
+
 void readJoints(const Reader& r, const YAML::Node& joints, int n, Arm& arm) {
   r.requireMap(joints, "joints");
   r.rejectUnknownKeys(joints, "joints.",
@@ -139,9 +152,6 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
     const int n = static_cast<int>(arm.links.size());
     readJoints(r, root["joints"], n, arm);
     rebuildPlanarModel(arm);
-    if (const auto bad = degenerateLink(*arm.rigid, arm.limits ? &*arm.limits : nullptr))
-      r.fail(links[bad->joint], "links[" + std::to_string(bad->joint) + "]",
-             "link " + std::to_string(bad->joint + 1) + " " + degenerateText(*bad));
   } else {
     if (root["links"]) r.fail(root["links"], "links", "a urdf arm takes its links from the URDF");
     if (!root["urdf"]) throw InputError(path, root.Mark().line + 1, "urdf", "is required for kind: urdf (missing from the mapping that starts here)");
@@ -182,11 +192,8 @@ Arm parseArmYaml(const std::string& text, const std::string& path) {
       }
       arm.limits = box;
     }
-    if (const auto bad = degenerateLink(*arm.rigid, arm.limits ? &*arm.limits : nullptr))
-      r.fail(root["urdf"], "urdf",
-             "the link moved by joint '" + chain.joint_names[bad->joint] + "' of " + arm.urdf_file + " " +
-                 degenerateText(*bad));
   }
+  rejectDegenerateGeometry(r, root, arm);
   if (root["controller"]) arm.sampling = readSamplingBlock(root["controller"], path);
   if (root["uncertainty"]) arm.uncertainty = readUncertainty(root["uncertainty"], path, arm.kind == ArmKind::planar);
   return arm;
